@@ -49,3 +49,8 @@ if(BLEEDFOIL_BENCH)
     set_target_properties(${n} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/bench)
   endforeach()
 endif()
+
+# libFuzzer harnesses (tests/fuzz): only with BLEEDFOIL_FUZZ=ON and clang (tools/fuzz.sh).
+if(BLEEDFOIL_FUZZ)
+  add_subdirectory(fuzz)
+endif()
