@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdlib>
 #include <iostream>
 
 #include "ale/actuator.hpp"
@@ -89,6 +90,15 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   if (c.motion.type == "analytic_wave")
     motion = [&](double t, std::vector<mesh::Vec2>& x) { c.motion.wave.positions(t, x_ref, x); };
   integ.initialize(0.0, fv.freestream_field());
+  // Diagnostics (docs/running.md): BLEEDFOIL_TRACE_NEWTON=1 prints every Newton iterate.
+  if (const char* tr = std::getenv("BLEEDFOIL_TRACE_NEWTON"); tr && std::string(tr) != "0")
+    integ.set_newton_monitor([](const flow::SteadyIterate& it) {
+      std::cerr << fmt::format(
+          "  newton {:3d} cfl {:9.3g} rms[Rho] {:10.3e} drop {:9.3e} lin {:3d}{} alpha {} "
+          "t {:.2f} s\n",
+          it.iteration, it.cfl, it.rms[0], it.relative_drop, it.linear_iterations,
+          it.refactored ? " F" : "", it.relaxation, it.wall_time);
+    });
   std::unique_ptr<io::FieldSeriesWriter> fields;
   if (c.output.fields)
     fields = std::make_unique<io::FieldSeriesWriter>(out, fv.mesh(), ctx.wall_tags);

@@ -69,11 +69,15 @@ NumericsConfig parse_numerics_config(core::Section s) {
                "Roe: low-Mach correction of the acoustic dissipation (Rieper 2011)");
   nc.roe.low_mach = lm == "rieper" ? RoeOptions::LowMach::rieper : RoeOptions::LowMach::none;
   const std::string grad = s.choice(
-      "gradient", {"weighted_least_squares", "least_squares"},
+      "gradient", {"weighted_least_squares", "least_squares", "green_gauss", "hybrid"},
       std::string("weighted_least_squares"),
-      "Cell gradients: least squares with inverse-distance-squared weights, or unweighted");
-  nc.gradient =
-      grad == "least_squares" ? GradientKind::least_squares : GradientKind::weighted_least_squares;
+      "Cell gradients: least squares with inverse-distance-squared weights, unweighted least "
+      "squares, Green-Gauss with distance-weighted face values, or hybrid (Green-Gauss on "
+      "quadrilaterals, i.e. the wall layers, weighted least squares on triangles)");
+  nc.gradient = grad == "least_squares" ? GradientKind::least_squares
+                : grad == "green_gauss" ? GradientKind::green_gauss
+                : grad == "hybrid"      ? GradientKind::hybrid
+                                        : GradientKind::weighted_least_squares;
   const std::string lim = s.choice("limiter", {"none", "venkatakrishnan"}, std::string("none"),
                                    "Slope limiter of the linear reconstruction");
   nc.limiter = lim == "venkatakrishnan" ? Limiter::venkatakrishnan : Limiter::none;

@@ -33,8 +33,9 @@ struct FlowConfig {
   ViscosityLaw viscosity_law() const { return freestream.viscosity(viscosity); }
 };
 
-/// Gradient reconstruction (config values "weighted_least_squares", "least_squares").
-enum class GradientKind { weighted_least_squares, least_squares };
+/// Gradient reconstruction (config values "weighted_least_squares", "least_squares",
+/// "green_gauss", "hybrid": Green-Gauss on quadrilaterals, weighted least squares on the rest).
+enum class GradientKind { weighted_least_squares, least_squares, green_gauss, hybrid };
 /// Slope limiter (config values "none", "venkatakrishnan").
 enum class Limiter { none, venkatakrishnan };
 /// Order of the nu_tilde convection (config values "second", "first").

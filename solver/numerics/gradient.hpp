@@ -1,5 +1,7 @@
 #pragma once
-/// Least-squares cell gradients on a cell-centred unstructured mesh.
+/// Cell gradients on a cell-centred unstructured mesh: least squares (below), Green-Gauss
+/// (c_j = w_j n_j |f_j| / A_i with distance weights w_j, exact on tensor-product quads only) or
+/// the hybrid of the two (Green-Gauss on quadrilaterals, weighted least squares elsewhere).
 ///
 /// For cell i with face neighbours j (boundary faces contribute their face centroid and the
 /// boundary value), d_j = x_j - x_i and weights w_j = 1/|d_j|^2 (weighted) or 1 (plain):
@@ -32,6 +34,8 @@ class LeastSquaresGradient {
   const std::vector<mesh::Vec2>& coefficients() const { return m_coef; }
 
  private:
+  /// Least-squares coefficients of cell c (weights 1/|d|^2 or 1).
+  void build_least_squares(const mesh::Mesh2D& m, int c, bool weighted);
   std::vector<mesh::Vec2> m_coef;
 };
 

@@ -140,7 +140,9 @@ inline State<S, NV> inflow_state_t(const State<S, NV>& Ui, const InflowData& in,
   S m2 = (2.0 / gm1) * (pow(in.total_pressure / p, gm1 / g.gamma) - 1.0);
   if (value(m2) < 0.0) m2 = S(0.0);
   const S T = in.total_temperature / (1.0 + 0.5 * gm1 * m2);
-  const S speed = sqrt(m2 * g.gamma * g.r_gas * T);
+  // m2 = 0 (interior pressure at or above p0: the inflow stagnates) has speed 0; sqrt would
+  // give an infinite derivative there, so the branch is taken explicitly (derivative 0).
+  const S speed = value(m2) > 0.0 ? S(sqrt(m2 * g.gamma * g.r_gas * T)) : S(0.0);
   State<S, NV> Wb;
   Wb[0] = p / (g.r_gas * T);
   Wb[1] = speed * in.direction[0];

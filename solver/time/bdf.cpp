@@ -19,8 +19,8 @@ TimeOptions TimeOptions::parse(core::Section s) {
   o.require_convergence =
       s.boolean("require_convergence", true,
                 "Treat a step whose Newton iteration misses its stop rule as failed");
-  o.newton =
-      SteadyOptions::parse(s.sub("newton", "Newton-Krylov solve of each physical time step"));
+  o.newton = SteadyOptions::parse(s.sub("newton", "Newton-Krylov solve of each physical time step"),
+                                  SteadyOptions::unsteady_defaults());
   s.finish();
   return o;
 }
@@ -103,7 +103,7 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
   m_U = m_lv.U;
   bool ok = true;
   try {
-    const SteadyResult r = m_newton.solve(m_U, &m_term);
+    const SteadyResult r = m_newton.solve(m_U, &m_term, m_monitor);
     rep.newton_iterations += r.iterations;
     rep.linear_iterations += r.linear_iterations;
     rep.factorizations += r.factorizations;

@@ -38,8 +38,8 @@ struct TimeOptions {
   double dt = 0.03;                 ///< physical time step (chord / freestream speed)
   int max_halvings = 4;             ///< depth of the recursive step halving on failure
   bool require_convergence = true;  ///< a step that misses the Newton stop rule is a failure
-  SteadyOptions newton;             ///< Newton stop rule and linear solver of each step
-  double t_end = 40.0;              ///< end time of the run
+  SteadyOptions newton = SteadyOptions::unsteady_defaults();  ///< Newton solve of each step
+  double t_end = 40.0;                                        ///< end time of the run
   /// Parses [time] (scheme is required: a regime key) and its [time.newton] sub-table.
   static TimeOptions parse(core::Section s);
 };
@@ -95,6 +95,8 @@ class BdfIntegrator {
   long step_index() const { return m_lv.step; }
   const Eigen::VectorXd& state() const { return m_lv.U; }
   const TimeOptions& options() const { return m_opt; }
+  /// Called after every accepted Newton iteration of every (sub-)step (diagnostics).
+  void set_newton_monitor(SteadyMonitor monitor) { m_monitor = std::move(monitor); }
 
  private:
   /// One attempt of a single step; false on failure (levels unchanged).
@@ -106,6 +108,7 @@ class BdfIntegrator {
   TimeOptions m_opt;
   std::vector<std::string> m_wall_tags;
   NewtonKrylovSolver m_newton;
+  SteadyMonitor m_monitor;
   BdfLevels m_lv;
   // workspace
   std::vector<mesh::Vec2> m_x_new, m_face_velocity;

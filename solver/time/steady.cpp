@@ -12,10 +12,24 @@ namespace flow {
 // ---------------------------------------------------------------------------------------------
 // Options
 
+SteadyOptions SteadyOptions::unsteady_defaults() {
+  SteadyOptions d;
+  d.cfl_initial = 1e12;
+  d.reuse_across_steps = true;
+  d.orders = 3.0;
+  d.max_iterations = 30;
+  d.gmres_restart = 60;
+  d.gmres_max_iterations = 120;
+  return d;
+}
+
 SteadyOptions SteadyOptions::parse(core::Section s) {
+  return parse(std::move(s), SteadyOptions{});
+}
+
+SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
   using core::Range;
   SteadyOptions o;
-  const SteadyOptions d;
   o.cfl_initial = s.number("cfl_initial", d.cfl_initial, Range::positive(),
                            "initial pseudo-time CFL number CFL_0 of the SER ramp");
   o.cfl_min = s.number("cfl_min", d.cfl_min, Range::positive(),
@@ -68,6 +82,10 @@ SteadyOptions SteadyOptions::parse(core::Section s) {
   o.refactor_gmres_iterations = static_cast<int>(
       s.integer("refactor_gmres_iterations", d.refactor_gmres_iterations, Range::closed(1, 1e9),
                 "refactor after a linear solve that needed more GMRES iterations than this"));
+  o.reuse_across_steps = s.boolean(
+      "reuse_across_steps", d.reuse_across_steps,
+      "keep the preconditioner factorization from one physical time step to the next (the policy "
+      "above continues; a change of dt or of the BDF order refactors)");
   if (o.cfl_min > o.cfl_max) {
     s.fail("cfl_min",
            "cfl_min = " + std::to_string(o.cfl_min) +
@@ -86,8 +104,11 @@ SteadyOptions SteadyOptions::parse(core::Section s) {
 // ---------------------------------------------------------------------------------------------
 // Pure policies
 
-bool refactor_due(const RefactorHistory& h, double cfl, const SteadyOptions& o) {
+bool refactor_due(const RefactorHistory& h, double cfl, const SteadyOptions& o, double time_scale) {
   if (!h.have_factorization || h.last_step_failed) return true;
+  if (std::abs(time_scale - h.time_scale_at_factorization) >
+      1e-9 * std::max(std::abs(time_scale), std::abs(h.time_scale_at_factorization)))
+    return true;
   const double ratio =
       cfl > h.cfl_at_factorization ? cfl / h.cfl_at_factorization : h.cfl_at_factorization / cfl;
   if (ratio > o.refactor_cfl_ratio) return true;
@@ -288,7 +309,9 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
 
   const auto done = [&] { return norm <= factor * reference() || norm <= m_opt.residual_floor; };
 
-  RefactorHistory hist;
+  if (!m_opt.reuse_across_steps) m_hist = RefactorHistory{};
+  RefactorHistory& hist = m_hist;
+  const double time_scale = time && time->diag.size() > 0 ? time->diag.sum() : 0.0;
   double penalty = 1.0;
   int consecutive_failures = 0;
   const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());
@@ -309,7 +332,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     if (time && time->diag.size() > 0) m_diag += time->diag;
 
     bool refactored = false;
-    if (failure.empty() && refactor_due(hist, cfl, m_opt)) {
+    if (failure.empty() && refactor_due(hist, cfl, m_opt, time_scale)) {
       m_sys.jacobian(U, m_jac);
       for (int i = 0; i < nc; ++i) {
         double* blk = m_jac.block(m_jac.diag_slot(i));
@@ -321,6 +344,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
         ++res.factorizations;
         hist.have_factorization = true;
         hist.cfl_at_factorization = cfl;
+        hist.time_scale_at_factorization = time_scale;
         hist.steps_since_factorization = 0;
       } catch (const linalg::LinearSolverError& e) {
         hist.have_factorization = false;

@@ -109,11 +109,24 @@ struct SteadyOptions {
   double refactor_cfl_ratio = 2.0;        ///< refactor when CFL changed by more than this factor
   int refactor_interval = 5;              ///< refactor at least every this many steps
   int refactor_gmres_iterations = 25;     ///< refactor after a solve needing more iterations
+  /// Keep the factorization and the policy history from one solve() to the next (time steps);
+  /// a change of the time-term diagonal (dt, BDF order) then forces a refactorization.
+  bool reuse_across_steps = false;
 
   /// Parses a [steady] section with the strict reader (records docs, rejects unknown keys
   /// with "did you mean", checks ranges; cfl_min <= cfl_initial <= cfl_max is enforced with a
   /// ConfigError naming cfl_initial).
   static SteadyOptions parse(core::Section s);
+  /// The same with other defaults (e.g. unsteady_defaults() for [time.newton]).
+  static SteadyOptions parse(core::Section s, const SteadyOptions& defaults);
+  /// Defaults of the Newton solve inside a physical time step ([time.newton]): the physical
+  /// time term makes the system well conditioned, so the pseudo-time term starts negligible
+  /// (cfl_initial 1e12 = cfl_max: Newton's method; the CFL only drops after a failed iterate),
+  /// the factorization is kept across steps (reuse_across_steps), and a step stops after a 3-order
+  /// drop of its density residual or 30 iterations; a longer Krylov space (restart 60, 120
+  /// iterations) because the first-order preconditioner is farther from the second-order Jacobian
+  /// without the pseudo-time diagonal.
+  static SteadyOptions unsteady_defaults();
 };
 
 /// Thrown when the solver cannot make progress (repeated failed steps); the message names the
@@ -132,17 +145,22 @@ struct TimeTerm {
 
 /// History of the preconditioner factorizations, input of refactor_due().
 struct RefactorHistory {
-  bool have_factorization = false;    ///< a factorization exists for the current pattern
-  bool last_step_failed = false;      ///< the previous attempt was rejected
-  double cfl_at_factorization = 0.0;  ///< CFL of the last factorization
-  int steps_since_factorization = 0;  ///< linear solves since the last factorization
-  int last_gmres_iterations = 0;      ///< iterations of the previous solve
-  bool last_gmres_converged = true;   ///< convergence flag of the previous solve
+  bool have_factorization = false;           ///< a factorization exists for the current pattern
+  bool last_step_failed = false;             ///< the previous attempt was rejected
+  double cfl_at_factorization = 0.0;         ///< CFL of the last factorization
+  int steps_since_factorization = 0;         ///< linear solves since the last factorization
+  int last_gmres_iterations = 0;             ///< iterations of the previous solve
+  bool last_gmres_converged = true;          ///< convergence flag of the previous solve
+  double time_scale_at_factorization = 0.0;  ///< sum of the time-term diagonal then (0: none)
 };
 
 /// The refactorization policy (file comment): true when the preconditioner must be refactored
 /// before solving with pseudo-time CFL `cfl`. Pure function.
-bool refactor_due(const RefactorHistory& h, double cfl, const SteadyOptions& o);
+/// `time_scale` is the sum of the time-term diagonal of this solve (0 without one): a
+/// relative change of more than 1e-9 since the factorization (dt or BDF coefficients changed;
+/// mesh motion keeps the total area) forces a refactorization.
+bool refactor_due(const RefactorHistory& h, double cfl, const SteadyOptions& o,
+                  double time_scale = 0.0);
 
 /// The SER CFL: clamp(penalty * cfl_initial * (norm_ref/norm)^ser_exponent, cfl_min, cfl_max);
 /// the solver passes norm_ref = the running maximum of the density residual norm.
@@ -206,6 +224,11 @@ class NewtonKrylovSolver {
                      const SteadyMonitor& monitor = {});
 
   const SteadyOptions& options() const { return m_opt; }
+  /// Policy state carried between solves (reuse_across_steps).
+  const RefactorHistory& refactor_history() const { return m_hist; }
+  /// Drop the kept factorization: the next solve refactors (e.g. at every checkpoint, so that a
+  /// restarted run, which starts without one, repeats the policy of an uninterrupted run).
+  void invalidate_factorization() { m_hist.have_factorization = false; }
 
  private:
   /// R(U) into R and F(U) = c U + g + R into F; false when a value of F is not finite (the
@@ -220,6 +243,7 @@ class NewtonKrylovSolver {
   linalg::Gmres m_gmres;
   linalg::BlockSparseMatrix m_jac;
   bool m_analyzed = false;
+  RefactorHistory m_hist;
   int m_residual_evals = 0;
   Eigen::VectorXd m_r, m_rp, m_up, m_diag, m_dU, m_rhs, m_trial, m_ftrial, m_scale, m_v;
   std::vector<double> m_lambda;

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "mesh/structured.hpp"
@@ -93,3 +94,64 @@ TEST(LinearGradient, WeightingsDifferForQuadraticFields) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Max |grad q - (3, -5)| over the cells of a rectangle mesh for q = 2 + 3x - 5y.
+double green_gauss_linear_error(mesh::CellPattern pattern, int n, double stretch,
+                                flow::GradientKind kind = flow::GradientKind::green_gauss) {
+  mesh::RectangleSpec spec;
+  spec.x1 = 2.0;
+  spec.nx = 2 * n;
+  spec.ny = n;
+  spec.pattern = pattern;
+  spec.stretch_y = {mesh::StretchKind::geometric, stretch};
+  const mesh::Mesh2D m = mesh::rectangle(spec);
+  flow::LeastSquaresGradient gg;
+  gg.build(m, kind);
+  const auto f = [](const mesh::Vec2& x) { return 2.0 + 3.0 * x[0] - 5.0 * x[1]; };
+  std::vector<double> qc(m.n_cells()), qb(m.n_faces() - m.n_interior_faces);
+  for (int c = 0; c < m.n_cells(); ++c) qc[c] = f(m.cell_centroid[c]);
+  for (int fi = m.n_interior_faces; fi < m.n_faces(); ++fi)
+    qb[fi - m.n_interior_faces] = f(m.face_centroid[fi]);
+  std::vector<mesh::Vec2> g(m.n_cells());
+  gg.compute(m, 1, qc.data(), qb.data(), g.data());
+  double err = 0.0;
+  for (int c = 0; c < m.n_cells(); ++c) err = std::max(err, (g[c] - mesh::Vec2(3.0, -5.0)).norm());
+  return err;
+}
+
+}  // namespace
+
+TEST(GreenGaussGradient, ExactForLinearFieldsOnStretchedRectangles) {
+  // On a tensor-product quad mesh every face centroid lies on the segment joining the two cell
+  // centroids, so the distance-weighted face value of a linear field is exact and so is the
+  // Green-Gauss sum (boundary values are given at the face centroids).
+  EXPECT_LT(green_gauss_linear_error(CellPattern::quads, 6, 1.3), 1e-11);
+}
+
+TEST(GreenGaussGradient, InexactButConsistentOnTriangles) {
+  // On triangles the face centroid is off the centroid-to-centroid segment: the gradient of a
+  // linear field is not exact (unlike least squares, see LinearGradient), but on a uniform mesh
+  // family the error is a geometric defect that does not grow under refinement. (On stretched
+  // triangles it does grow with the aspect ratio: least squares is the better choice there; the
+  // airfoil meshes have quadrilateral wall layers and near-isotropic triangles.)
+  const double e8 = green_gauss_linear_error(CellPattern::triangles, 8, 1.0);
+  const double e16 = green_gauss_linear_error(CellPattern::triangles, 16, 1.0);
+  std::printf("Green-Gauss linear-field error on triangles: %.3g (n = 8), %.3g (n = 16)\n", e8,
+              e16);
+  EXPECT_GT(e8, 1e-6);  // really inexact: the test sees the difference from least squares
+  EXPECT_LT(e16, 1.05 * e8);
+  EXPECT_LT(e16, 0.5 * std::hypot(3.0, 5.0));
+}
+
+TEST(GreenGaussGradient, HybridIsGreenGaussOnQuadsAndLeastSquaresOnTriangles) {
+  // Hybrid: Green-Gauss on the quads (exact on a tensor grid), weighted least squares on the
+  // triangles (exact for linear fields on any mesh): exact on both stretched meshes, while pure
+  // Green-Gauss is not on the triangles.
+  using flow::GradientKind;
+  EXPECT_LT(green_gauss_linear_error(CellPattern::quads, 8, 1.3, GradientKind::hybrid), 1e-11);
+  EXPECT_LT(green_gauss_linear_error(CellPattern::triangles, 8, 1.3, GradientKind::hybrid), 1e-11);
+  EXPECT_GT(green_gauss_linear_error(CellPattern::triangles, 8, 1.3, GradientKind::green_gauss),
+            1e-3);
+}

@@ -125,6 +125,21 @@ TEST(PhysicsBoundary, SubsonicInflowRecoversTotals) {
   EXPECT_LT((Ub0 - fs0.conservative<5>()).norm(), 1e-11);
 }
 
+TEST(PhysicsBoundary, SubsonicInflowStagnatesWithAFiniteJacobian) {
+  // Interior pressure above p0 (back-flow start-up): the inflow stagnates (M = 0, the state is
+  // at rest with T = T0) and the Jacobian stays finite (it was inf/NaN from sqrt(0)).
+  const Gas& g = kFs.gas;
+  const InflowData in{1.01 * kFs.p, 1.008, Vec2(1, 0), 3e-5};
+  Vec<5> Wi = kFs.primitive<5>();
+  Wi[3] = 1.05 * kFs.p;
+  Mat<5> J;
+  const Vec<5> Wb = primitive<5>(inflow_state<5>(conservative<5>(Wi, g), in, g, J), g);
+  EXPECT_EQ(Wb[1], 0.0);
+  EXPECT_EQ(Wb[2], 0.0);
+  EXPECT_NEAR(Wb[3], Wi[3], 1e-12);
+  EXPECT_TRUE(J.allFinite()) << J;
+}
+
 TEST(PhysicsBoundary, OutflowAndSymmetry) {
   const Gas& g = kFs.gas;
   std::mt19937 rng(44);
