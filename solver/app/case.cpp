@@ -105,6 +105,8 @@ Case parse_case(core::Config config) {
     c.time = flow::TimeOptions::parse(root.sub("time", "Time integration (unsteady mode)"));
     c.motion = ale::parse_motion_config(
         root.sub("motion", "Mesh motion (unsteady mode; type is required)"));
+    c.probes = flow::ProbeConfig::parse(
+        root.sub("probes", "Point probes (unsteady mode); the first is the controller's sensor"));
     if (root.has("control")) {
       // The controller parses its own section (control/ depends on nothing of ours).
       toml::table resolved;

@@ -16,6 +16,7 @@
 #include "solver/numerics/bc.hpp"
 #include "solver/numerics/flow_config.hpp"
 #include "solver/numerics/forces.hpp"
+#include "solver/numerics/probe.hpp"
 #include "solver/time/bdf.hpp"
 #include "solver/time/steady.hpp"
 
@@ -50,6 +51,7 @@ struct Case {
   flow::TimeOptions time;
   ale::MotionConfig motion;                             ///< unsteady only
   std::optional<control::ControllerConfig> controller;  ///< [control], unsteady only
+  flow::ProbeConfig probes;  ///< [probes], unsteady only (empty: the default sensor)
   flow::ForceReference forces;
   OutputOptions output;
   /// Builds the boundary conditions indexed by `tags` (the mesh's tag order).

@@ -128,7 +128,8 @@ void declare_steady_outputs(OutputRegistry& reg, int n_var,
 }
 
 void declare_unsteady_outputs(OutputRegistry& reg, int n_var,
-                              const std::vector<std::string>& wall_tags) {
+                              const std::vector<std::string>& wall_tags,
+                              const std::vector<std::string>& probe_names, bool channel) {
   reg.add("Time_Iter", "time", "Physical time step index n (row n holds the state at t_n)");
   reg.add("Cur_Time", "time", "Physical time t_n (chord / freestream speed)");
   for (const auto& n : flow::residual_names(n_var))
@@ -138,6 +139,21 @@ void declare_unsteady_outputs(OutputRegistry& reg, int n_var,
   reg.add("Factorizations", "iteration", "Preconditioner factorizations of the step");
   reg.add("Substeps", "iteration", "Sub-steps taken (more than 1 when the step was halved)");
   declare_force_outputs(reg, wall_tags);
+  for (const auto& p : probe_names)
+    reg.add("p[" + p + "]", "probes",
+            "Static pressure at probe " + p +
+                " (second-order reconstruction in its cell; the first probe is the sensor y)");
+  if (channel) {
+    reg.add("Bleed_Mdot", "channel", "Mass flow out of the channel outlet mouth (per unit span)");
+    reg.add("Bleed_Mdot_Inlet", "channel", "Mass flow into the channel inlet mouth");
+    reg.add("Jet_Velocity", "channel", "Mean jet velocity at the outlet, mdot / (rho_out w_out)");
+    reg.add("C_mu", "channel", "Momentum coefficient mdot V_jet / (0.5 rho_inf U_inf^2 c)");
+    reg.add("Channel_dp", "channel", "Mean pressure at the inlet mouth minus at the outlet mouth");
+    reg.add("Outlet_Width", "channel", "Length of the outlet mouth section");
+    reg.add("CL[fore_piece]", "channel",
+            "Lift coefficient of the nose piece (fore of the channel)");
+    reg.add("CL[aft_piece]", "channel", "Lift coefficient of the main body (aft of the channel)");
+  }
   reg.add("Time(sec)", "time", "Wall-clock time since the start of the run (s)");
 }
 
@@ -150,9 +166,10 @@ int cmd_list_outputs() {
     if (std::string(mode) == "steady")
       declare_steady_outputs(reg, 5, walls);
     else
-      declare_unsteady_outputs(reg, 5, walls);
+      declare_unsteady_outputs(reg, 5, walls, {"sensor"}, true);
     std::cout << "# history.csv columns, mode = \"" << mode
-              << "\" (RANS-SA, walls: wall, channel_fore, channel_aft)\n";
+              << "\" (RANS-SA, walls: wall, channel_fore, channel_aft"
+              << (std::string(mode) == "unsteady" ? "; the default probe \"sensor\"" : "") << ")\n";
     for (const auto& c : reg.columns())
       std::cout << fmt::format("{:<26} {:<10} {}\n", c.header, c.group, c.description);
     std::cout << "\n";

@@ -13,6 +13,8 @@
 #include "ale/actuator.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "solver/app/run.hpp"
+#include "solver/numerics/channel_diagnostics.hpp"
+#include "solver/numerics/probe.hpp"
 #include "solver/time/bdf.hpp"
 
 namespace app {
@@ -35,13 +37,10 @@ ale::PlungeSpec plunge_spec(const ale::MotionConfig& m, const mesh::BuiltMesh& b
   return p;
 }
 
-/// Stage reached by cases whose closed loop is not built yet: mesh, motion check, stop.
-int stop_after_meshing(Case& c, RunContext& ctx, const std::filesystem::path& out) {
+/// The check of the blended-plunge motion over the whole input range (printed); 2 when the
+/// motion is refused, 0 otherwise (also without a plunge).
+int check_plunge(Case& c, RunContext& ctx) {
   mesh::Mesh2D& m = ctx.built.mesh;
-  io::write_mesh(out, m);
-  mesh::write_gmsh(m, out / "mesh.msh");
-  std::cout << fmt::format("mesh: {} cells, {} nodes; wrote {}/mesh.h5, mesh.xmf, mesh.msh\n",
-                           m.n_cells(), m.n_nodes(), out.string());
   if (c.motion.type == "blended_plunge") {
     const ale::PlungeSpec spec = plunge_spec(c.motion, ctx.built);
     ale::BlendedPlunge plunge(spec, m.nodes);
@@ -63,6 +62,17 @@ int stop_after_meshing(Case& c, RunContext& ctx, const std::filesystem::path& ou
       return 2;
     }
   }
+  return 0;
+}
+
+/// Stage reached by closed-loop cases (the loop is not built yet): mesh, motion check, stop.
+int stop_after_meshing(Case& c, RunContext& ctx, const std::filesystem::path& out) {
+  mesh::Mesh2D& m = ctx.built.mesh;
+  io::write_mesh(out, m);
+  mesh::write_gmsh(m, out / "mesh.msh");
+  std::cout << fmt::format("mesh: {} cells, {} nodes; wrote {}/mesh.h5, mesh.xmf, mesh.msh\n",
+                           m.n_cells(), m.n_nodes(), out.string());
+  if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
   std::cout << "bleedfoil run: the moving-mesh closed loop (ALE stepping with the actuator and the "
                "controller) is not "
                "wired into the runner yet; stopped after meshing and the motion check.\n";
@@ -76,12 +86,28 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     throw std::runtime_error(
         "--restart: checkpoints are not implemented yet (issue 6); run from t = 0");
   RunContext ctx(c, out);
-  if (c.controller || c.motion.type == "blended_plunge") return stop_after_meshing(c, ctx, out);
+  if (c.controller) return stop_after_meshing(c, ctx, out);
+  // Without a controller the plunge input stays u = 0 (fully open): the mesh does not move, but
+  // the motion is still checked so that a case refused here is refused before a long run.
+  if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
+  if (c.motion.type == "blended_plunge")
+    std::cout << "motion: no [control]: the channel stays fully open (u = 0), the mesh is fixed\n";
   flow::FiniteVolume& fv = *ctx.fv;
   const auto names = flow::residual_names(fv.n_var());
 
+  flow::ProbeSet probes = flow::make_probe_set(ctx.built, c.probes);
+  std::vector<std::string> probe_names;
+  for (int i = 0; i < probes.size(); ++i) {
+    probe_names.push_back(probes.spec(i).name);
+    std::cout << fmt::format("probe {}: ({:.6f}, {:.6f}) in cell {}\n", probes.spec(i).name,
+                             probes.position(i).x(), probes.position(i).y(), probes.cell(i));
+  }
+  std::unique_ptr<flow::ChannelDiagnostics> channel;
+  if (ctx.built.channel)
+    channel = std::make_unique<flow::ChannelDiagnostics>(fv.mesh(), *ctx.built.channel, c.forces);
+
   OutputRegistry reg;
-  declare_unsteady_outputs(reg, fv.n_var(), ctx.wall_tags);
+  declare_unsteady_outputs(reg, fv.n_var(), ctx.wall_tags, probe_names, channel != nullptr);
   HistoryWriter hist(out / "history.csv", reg);
 
   flow::BdfIntegrator integ(fv, ctx.built.mesh, c.time, ctx.wall_tags);
@@ -102,8 +128,10 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   std::unique_ptr<io::FieldSeriesWriter> fields;
   if (c.output.fields)
     fields = std::make_unique<io::FieldSeriesWriter>(out, fv.mesh(), ctx.wall_tags);
+  double last_field_time = -1.0;
   auto write_fields = [&](long n) {
-    if (!fields) return;
+    if (!fields || integ.time() <= last_field_time) return;
+    last_field_time = integ.time();
     std::vector<io::Field> surf;
     ctx.write_surface(integ.state(), out / fmt::format("surface_{:06d}.csv", n), &surf,
                       &fields->surface_faces());
@@ -126,6 +154,19 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     reg.set("Factorizations", rep ? rep->factorizations : 0);
     reg.set("Substeps", rep ? rep->substeps : 0);
     set_force_outputs(reg, ctx.forces(integ.state()));
+    const std::vector<double> p = probes.sample(fv, integ.state(), flow::ProbeQuantity::pressure);
+    for (int i = 0; i < probes.size(); ++i) reg.set("p[" + probe_names[i] + "]", p[i]);
+    if (channel) {
+      const flow::ChannelFlow ch = channel->evaluate(fv, integ.state());
+      reg.set("Bleed_Mdot", ch.mdot);
+      reg.set("Bleed_Mdot_Inlet", ch.mdot_inlet);
+      reg.set("Jet_Velocity", ch.v_jet);
+      reg.set("C_mu", ch.c_mu);
+      reg.set("Channel_dp", ch.dp);
+      reg.set("Outlet_Width", ch.outlet_width);
+      reg.set("CL[fore_piece]", ch.fore_piece.cl);
+      reg.set("CL[aft_piece]", ch.aft_piece.cl);
+    }
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     reg.set("Time(sec)", wall);
@@ -134,11 +175,11 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       const double eta = n > 0 ? wall / n * (n_steps - n) : 0.0;
       std::cout
           << fmt::format(
-                 "{}step {:6d}/{}  t {:8.3f}  CL {:9.5f}  CD {:9.5f}  newton {:2.0f}  lin {:4.0f}  "
-                 "{:7.1f} s  ETA {:7.1f} s{}",
-                 tty ? "\r" : "", n, n_steps, integ.time(), reg.get("CL"), reg.get("CD"),
-                 reg.get("Newton_Iterations"), reg.get("Linear_Solver_Iterations"), wall, eta,
-                 tty ? "" : "\n")
+                 "{}step {:6d}/{}  t {:8.3f}  y {:9.5f}  CL {:9.5f}  CD {:9.5f}  newton {:2.0f}  "
+                 "lin {:4.0f}  {:7.1f} s  ETA {:7.1f} s{}",
+                 tty ? "\r" : "", n, n_steps, integ.time(), reg.get("p[" + probe_names[0] + "]"),
+                 reg.get("CL"), reg.get("CD"), reg.get("Newton_Iterations"),
+                 reg.get("Linear_Solver_Iterations"), wall, eta, tty ? "" : "\n")
           << std::flush;
     }
   };
@@ -151,7 +192,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     } catch (const flow::BdfStepError& e) {
       if (tty) std::cout << "\n";
       std::cerr << "error: " << e.what() << "\n";
-      write_fields(n);
+      write_fields(integ.step_index());  // the last good state (unless already written)
       return 3;
     }
     record(n, &rep);
