@@ -338,10 +338,6 @@ CellPattern pattern_of(const StructuredConfig& s) {
   return CellPattern::quads;
 }
 
-int level_count(int n, int level) {
-  return std::max(1, static_cast<int>(std::lround(n * std::pow(2.0, level - 1))));
-}
-
 /// Splits an imported mesh 2^n-fold along each edge; with a known body the new wall nodes are
 /// moved onto it and the displacement d_w is carried into the interior along graph layers,
 /// d_v = (1 - L_v / L) mean(d_u over the neighbours u one layer nearer the wall) for the layer

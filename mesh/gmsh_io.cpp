@@ -262,7 +262,17 @@ void read_physical_names(Lines& in, RawMesh& raw) {
     if (q1 == std::string_view::npos || q1 == q0 + 1) {
       in.fail("physical group name must be a non-empty string in double quotes");
     }
-    if (dim == 1) raw.line_groups[num] = std::string(t.substr(q0 + 1, q1 - q0 - 1));
+    const std::string_view name = t.substr(q0 + 1, q1 - q0 - 1);
+    for (std::size_t i = 0; i < name.size(); ++i) {
+      const auto c = static_cast<unsigned char>(name[i]);
+      if (c < 0x20 || c == 0x7f) {
+        in.fail(
+            fmt::format("physical group name contains the control character 0x{:02x} at "
+                        "column {}; allowed: printable characters other than '\"'",
+                        c, q0 + 2 + i));
+      }
+    }
+    if (dim == 1) raw.line_groups[num] = std::string(name);
   }
   in.need("before $EndPhysicalNames");
   in.expect_line("$EndPhysicalNames");
@@ -329,7 +339,9 @@ void read_entities_v4(Lines& in, std::map<long, long>& curve_group) {
         in.fail("curve " + std::to_string(tag) + " belongs to " + std::to_string(nphys) +
                 " physical groups; a boundary edge can carry only one tag");
       }
-      const long g = nphys == 1 ? std::labs(in.integer(8, "physical tag")) : 0;
+      // Gmsh writes the physical tag of a curve with the sign of its orientation.
+      const long g =
+          nphys == 1 ? std::labs(in.integer(8, "physical tag", -2147483647L, 2147483647L)) : 0;
       if (!curve_group.emplace(tag, g).second) {
         in.fail("curve entity " + std::to_string(tag) + " appears twice");
       }

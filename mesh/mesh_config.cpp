@@ -1,5 +1,8 @@
 #include "mesh/mesh_config.hpp"
 
+#include <fmt/format.h>
+
+#include <algorithm>
 #include <cmath>
 
 namespace mesh {
@@ -56,14 +59,19 @@ MeshConfig parse_mesh_config(core::Section s) {
                                  "wall-normal height of the first layer cell at level 1 (chords)");
   c.growth_ratio = s.number("growth_ratio", 1.15, core::Range::open(1.0, 2.0),
                             "layer growth ratio at level 1 (level L uses r^(2^(1-L)))");
-  if (s.has("layers") && s.has("layer_thickness")) {
-    s.fail("layer_thickness", "give either layers or layer_thickness, not both");
-  }
   c.layers = static_cast<int>(s.integer("layers", 0, core::Range::closed(0, 400),
                                         "layer cells at level 1 (doubled per level); 0 = derive "
                                         "from layer_thickness"));
-  c.layer_thickness = s.number("layer_thickness", 0.04, core::Range::open(0.0, 1.0),
-                               "total layer thickness (chords) when layers = 0");
+  // layer_thickness only means something with layers = 0, and is only read (and resolved) then,
+  // so that the resolved configuration of either choice is itself a valid one.
+  if (c.layers > 0 && s.has("layer_thickness")) {
+    s.fail("layer_thickness", "give either layers > 0 or layer_thickness, not both",
+           "layer_thickness with layers = 0 (or absent)");
+  }
+  if (c.layers == 0) {
+    c.layer_thickness = s.number("layer_thickness", 0.04, core::Range::open(0.0, 1.0),
+                                 "total layer thickness (chords) when layers = 0");
+  }
   c.surface_spacing = s.number("surface_spacing", 0.008, core::Range::open(0.0, 0.5),
                                "largest surface point spacing at level 1 (chords)");
   c.leading_edge_spacing = s.number("leading_edge_spacing", 0.0015, core::Range::open(0.0, 0.5),
@@ -120,9 +128,45 @@ MeshConfig parse_mesh_config(core::Section s) {
                                   "flat plate: cells ahead of the leading edge"));
   g.wall_growth = st.number("wall_growth", 1.2, core::Range::open(1.0, 2.0),
                             "flat plate: wall-normal growth ratio");
+  const long cells = structured_cells(c);
+  if (cells > max_structured_cells) {
+    const std::string counts =
+        c.body == "box" ? fmt::format("nx = {} in both directions", g.nx)
+        : c.body == "flat_plate"
+            ? fmt::format("upstream_cells = {}, nx = {}, ny = {}", g.upstream_cells, g.nx, g.ny)
+            : fmt::format("nx = {}, ny = {}", g.nx, g.ny);
+    st.fail("nx",
+            fmt::format("body = {} at level {} has {} cells ({}, variant = {}), more than the "
+                        "limit of {}",
+                        c.body, c.level, cells, counts, g.variant, max_structured_cells),
+            fmt::format("at most {} cells at the chosen level", max_structured_cells));
+  }
   st.finish();
   s.finish();
   return c;
+}
+
+int level_count(int n, int level) {
+  return std::max(1, static_cast<int>(std::lround(n * std::pow(2.0, level - 1))));
+}
+
+long structured_cells(const MeshConfig& cfg) {
+  const StructuredConfig& g = cfg.structured;
+  const auto cells = [&](long nx, long ny) {
+    const long quads = nx * ny;
+    if (g.variant == "tri") return 2 * quads;
+    // mixed: the cells with even i + j are split in two triangles.
+    if (g.variant == "mixed") return quads + (quads + (nx % 2) * (ny % 2)) / 2;
+    return quads;
+  };
+  if (cfg.body == "rectangle")
+    return cells(level_count(g.nx, cfg.level), level_count(g.ny, cfg.level));
+  if (cfg.body == "box") return cells(level_count(g.nx, cfg.level), level_count(g.nx, cfg.level));
+  if (cfg.body == "flat_plate")
+    return (static_cast<long>(level_count(g.upstream_cells, cfg.level)) +
+            level_count(g.nx, cfg.level)) *
+           level_count(g.ny, cfg.level);
+  return 0;
 }
 
 }  // namespace mesh

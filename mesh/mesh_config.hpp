@@ -52,4 +52,15 @@ struct MeshConfig {
 /// naming the key, the allowed range and the position in the file.
 MeshConfig parse_mesh_config(core::Section s);
 
+/// Cells along one direction of a structured mesh at `level`: round(n * 2^(level - 1)), >= 1.
+int level_count(int n, int level);
+
+/// Cells (triangles counted one by one) of the structured mesh that `cfg` describes at its level
+/// (body = rectangle, box or flat_plate); 0 for other bodies.
+long structured_cells(const MeshConfig& cfg);
+
+/// Largest structured mesh parse_mesh_config accepts (cells at the chosen level): every count,
+/// index and offset of the mesh stays far inside int.
+inline constexpr long max_structured_cells = 1L << 24;
+
 }  // namespace mesh

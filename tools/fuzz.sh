@@ -4,7 +4,8 @@
 #   tools/fuzz.sh [SECONDS] [HARNESS...]        harnesses: config gmsh checkpoint (default: all)
 # Each harness starts from its seed corpus tests/fuzz/corpus/<harness>/ and grows a working corpus
 # in build-fuzz/fuzz/corpus/<harness>/ (kept between runs). Prints, per harness, the coverage
-# (libFuzzer's final "cov:" and "ft:") and the corpus growth; a crash, leak, timeout (10 s per
+# (libFuzzer's final "cov:" and "ft:"), the corpus growth, the executions (and per second) and the
+# peak RSS; a dictionary (see dict_for) guides the mutations. A crash, leak, timeout (10 s per
 # input) or out-of-memory (2 GB) leaves its input in build-fuzz/fuzz/artifacts/<harness>/ and
 # makes the script exit non-zero after the remaining harnesses ran.
 # Environment: BLEEDFOIL_JOBS (build parallelism, default 2), BLEEDFOIL_FUZZ_ARGS (extra
@@ -43,6 +44,32 @@ targets=()
 for h in "${harnesses[@]}"; do targets+=("fuzz_$h"); done
 ninja -C "$build" -j"${BLEEDFOIL_JOBS:-2}" "${targets[@]}"
 
+# Dictionaries: tests/fuzz/<harness>.dict when there is one; the config harness gets one made
+# from docs/config.md (generated from the parsers): every key, every choice word as a TOML
+# string, every table header and a "#set key.path=" override prefix per key.
+dict_for() {
+  local h=$1
+  if [ "$h" = config ]; then
+    local out=$build/fuzz/config.dict
+    awk -F'|' '
+      function q(s) { gsub(/\\/, "\\\\", s); gsub(/"/, "\\\"", s); return "\"" s "\"" }
+      /^## `\[/ { t = $0; sub(/^## `\[/, "", t); sub(/\]`.*/, "", t); sub(/<tag>/, "wall", t)
+                  print q("[" t "]") }
+      /^\| `/ {
+        k = $2; gsub(/[ `]/, "", k); sub(/<tag>/, "wall", k); n = split(k, part, ".")
+        print q(part[n]); print q("#set " k "=")
+        ty = $3; gsub(/^ +| +$/, "", ty); al = $5
+        if (ty == "string" && al !~ /any string/) {
+          m = split(al, w, ",")
+          for (i = 1; i <= m; i++) { x = w[i]; gsub(/^ +| +$/, "", x); print q("\"" x "\"") }
+        }
+      }' "$here/docs/config.md" | sort -u >"$out"
+    echo "$out"
+  elif [ -f "$here/tests/fuzz/$h.dict" ]; then
+    echo "$here/tests/fuzz/$h.dict"
+  fi
+}
+
 export OPENBLAS_NUM_THREADS=1
 failed=0
 summary=()
@@ -54,17 +81,27 @@ for h in "${harnesses[@]}"; do
   seeds=$(find "$here/tests/fuzz/corpus/$h" -type f | wc -l)
   before=$(find "$corpus" -type f | wc -l)
   echo "== fuzz_$h: ${seconds} s, $seeds seed(s), working corpus $before unit(s)"
+  dict=$(dict_for "$h")
+  dict_arg=()
+  [ -n "$dict" ] && dict_arg=(-dict="$dict")
   rc=0
   # shellcheck disable=SC2086
   "$build/fuzz/fuzz_$h" -max_total_time="$seconds" -timeout=10 -rss_limit_mb=2048 \
-    -print_final_stats=1 -artifact_prefix="$artifacts/" ${BLEEDFOIL_FUZZ_ARGS:-} \
+    -print_final_stats=1 -artifact_prefix="$artifacts/" "${dict_arg[@]}" ${BLEEDFOIL_FUZZ_ARGS:-} \
     "$corpus" "$here/tests/fuzz/corpus/$h" >"$log" 2>&1 || rc=$?
   after=$(find "$corpus" -type f | wc -l)
   final=$(grep -E '^#[0-9]+' "$log" | tail -1 || true)
   cov=$(sed -n 's/.* cov: \([0-9]*\).*/\1/p' <<<"$final")
   ft=$(sed -n 's/.* ft: \([0-9]*\).*/\1/p' <<<"$final")
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
-  line="fuzz_$h: cov ${cov:-?} ft ${ft:-?}, corpus $before -> $after (+$((after - before))), ${execs:-?} executions"
+  rate=$(sed -n 's/^stat::average_exec_per_sec: *//p' "$log" | tail -1)
+  rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -1)
+  # libFuzzer's own corpus (seeds + working corpus, after its reduction): at start and at the end.
+  corp0=$(grep -E '^#[0-9]+[[:space:]]+INITED' "$log" | sed -n 's/.* corp: \([0-9]*\)\/.*/\1/p' | head -1)
+  corp1=$(sed -n 's/.* corp: \([0-9]*\)\/.*/\1/p' <<<"$final")
+  line="fuzz_$h: cov ${cov:-?} ft ${ft:-?}, corpus ${corp0:-?} -> ${corp1:-?} units"
+  line="$line (working corpus $before -> $after files),"
+  line="$line ${execs:-?} executions (${rate:-?}/s), peak RSS ${rss:-?} MB"
   if [ "$rc" -ne 0 ]; then
     failed=1
     line="$line, FAILED (exit $rc): see $log"

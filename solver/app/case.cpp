@@ -57,9 +57,16 @@ core::ConfigError convert_control_error(const core::Config& cfg, const control::
 }
 
 std::vector<std::string> mesh_tag_names(const mesh::MeshConfig& cfg) {
-  static const std::vector<std::string> cheap{"file", "rectangle", "box", "flat_plate"};
-  if (std::find(cheap.begin(), cheap.end(), cfg.body) != cheap.end())
-    return mesh::build_mesh(cfg).tags;
+  if (cfg.body == "file") return mesh::build_mesh(cfg).tags;
+  static const std::vector<std::string> structured{"rectangle", "box", "flat_plate"};
+  if (std::find(structured.begin(), structured.end(), cfg.body) != structured.end()) {
+    // The tags of a structured mesh do not depend on its cell counts: build it with one cell
+    // per count (a mesh of up to max_structured_cells would take seconds and gigabytes).
+    mesh::MeshConfig one = cfg;
+    one.level = 1;
+    one.structured.nx = one.structured.ny = one.structured.upstream_cells = 1;
+    return mesh::build_mesh(one).tags;
+  }
   std::vector<std::string> t{"wall"};
   if (cfg.channel.enabled &&
       (cfg.body == "naca" || cfg.body == "naca0012_tmr" || cfg.body == "points")) {
@@ -81,7 +88,7 @@ Case load_case(const std::string& file, const std::vector<std::string>& override
 }
 
 Case parse_case(core::Config config) {
-  Case c{std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Case c{std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   core::Section root = c.config.root();
   c.info = parse_case_info(root.sub("case", "Case identity and regime"));
   core::Section mesh_section =
@@ -108,7 +115,9 @@ Case parse_case(core::Config config) {
     c.probes = flow::ProbeConfig::parse(
         root.sub("probes", "Point probes (unsteady mode); the first is the controller's sensor"));
     if (root.has("control")) {
-      // The controller parses its own section (control/ depends on nothing of ours).
+      // The controller parses its own section (control/ depends on nothing of ours); sub()
+      // refuses a [control] that is not a table (the controller would read it as absent).
+      (void)root.sub("control", "Controller (PCAC, PCACi, PI)");
       toml::table resolved;
       std::vector<control::KeyDoc> docs;
       try {

@@ -66,7 +66,8 @@ Case load_case(const std::string& file, const std::vector<std::string>& override
 Case parse_case(core::Config config);
 
 /// Boundary tags of the mesh a configuration describes, without generating body-fitted meshes
-/// (imported and structured meshes are read/built: they are cheap).
+/// (an imported mesh is read; a structured mesh is built with one cell per count, as its tags do
+/// not depend on the counts).
 std::vector<std::string> mesh_tag_names(const mesh::MeshConfig& cfg);
 
 /// Parse the documentation examples (every branch of every section) and return the key docs

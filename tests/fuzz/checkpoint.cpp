@@ -4,15 +4,19 @@
 // a controller), encoded by io::encode_checkpoint into its datasets. The input is decoded as a
 // list of mutations of those datasets (at most 16; each is an opcode byte and its operands):
 //   0 set one value (raw 8 bytes)       1 set one value to a special (NaN, inf, -0, ...)
-//   2 new rank and extents              3 new element type (values converted)
+//   2 new rank and extents              3 new element type: float64, int64, uint8 or int32
 //   4 drop the dataset                  5 move it to another dataset's path or a new path
 //   6 swap the contents of two          7 fill with one value
-// The mutated datasets are written with the real writer (io::write_checkpoint_datasets) into a
-// valid HDF5 file in /dev/shm (or the temp directory) and read back with io::read_checkpoint.
+//   8 replace it by an empty group
+// The mutated datasets are written with io::File (the HDF5 layer of the checkpoint writer) into
+// a valid HDF5 file in /dev/shm (or the temp directory) and read back with io::read_checkpoint
+// and with io::load_checkpoint.
 //
-// Contract checked: the only exception is io::CheckpointError; a checkpoint that reads passes
-// io::validate_checkpoint and survives write_checkpoint + read_checkpoint unchanged (bit for
-// bit). Anything else aborts, which libFuzzer records as a crash.
+// Contract checked: the only exception is io::CheckpointError; read_checkpoint and
+// load_checkpoint + validate_checkpoint give the same verdict and the same checkpoint; a
+// checkpoint that reads passes io::validate_checkpoint and survives write_checkpoint +
+// read_checkpoint unchanged (bit for bit). Anything else aborts, which libFuzzer records as a
+// crash.
 #include "solver/io/checkpoint.hpp"
 
 #include <unistd.h>
@@ -24,9 +28,11 @@
 #include <cstring>
 #include <filesystem>
 #include <limits>
+#include <optional>
 #include <string>
 
 #include "mesh/structured.hpp"
+#include "solver/io/hdf5.hpp"
 
 namespace fs = std::filesystem;
 using io::CheckpointDataset;
@@ -103,6 +109,35 @@ const Base& base() {
     return out;
   }();
   return b;
+}
+
+/// One object of the mutated file: a dataset as io::CheckpointDataset holds it, stored with its
+/// type, as int32 (the int64 values, narrowed modulo 2^32) or replaced by an empty group.
+struct Object {
+  enum class Store { typed, int32, group };
+  CheckpointDataset d;
+  Store store = Store::typed;
+};
+
+/// Writes `objects` to a new HDF5 file `path`. Throws io::Hdf5Error for a layout HDF5 cannot hold
+/// (e.g. a dataset below a dataset).
+void write_objects(const fs::path& path, const std::vector<Object>& objects) {
+  io::File f(path, io::File::Mode::truncate);
+  for (const Object& o : objects) {
+    const CheckpointDataset& d = o.d;
+    if (o.store == Object::Store::group) {
+      f.create_group(d.path);
+    } else if (o.store == Object::Store::int32) {
+      f.write(d.path, std::vector<std::int32_t>(d.ints.begin(), d.ints.end()), d.shape);
+    } else if (d.type == Type::float64) {
+      f.write(d.path, d.reals, d.shape);
+    } else if (d.type == Type::int64) {
+      f.write(d.path, d.ints, d.shape);
+    } else {
+      f.write(d.path, d.bytes, d.shape);
+    }
+  }
+  f.flush();
 }
 
 /// Consumes the fuzz input; reads past the end give zeros.
@@ -184,7 +219,7 @@ void retype(CheckpointDataset& d, Type t) {
   for (std::size_t i = 0; i < n; ++i) set_value(d, i, v[i], to_int(v[i]));
 }
 
-void mutate(std::vector<CheckpointDataset>& ds, Input& in) {
+void mutate(std::vector<Object>& ds, Input& in) {
   static const double specials[] = {std::numeric_limits<double>::quiet_NaN(),
                                     std::numeric_limits<double>::infinity(),
                                     -std::numeric_limits<double>::infinity(),
@@ -203,9 +238,10 @@ void mutate(std::vector<CheckpointDataset>& ds, Input& in) {
                                               2,
                                               255,
                                               256};
-  const std::uint8_t op = in.byte() % 8;
+  const std::uint8_t op = in.byte() % 9;
   if (ds.empty()) return;
-  CheckpointDataset& d = ds[in.byte() % ds.size()];
+  Object& obj = ds[in.byte() % ds.size()];
+  CheckpointDataset& d = obj.d;
   switch (op) {
     case 0: {
       const std::size_t i = in.index(count(d));
@@ -239,32 +275,37 @@ void mutate(std::vector<CheckpointDataset>& ds, Input& in) {
       resize(d, total, 1.0);
       break;
     }
-    case 3:
-      retype(d, static_cast<Type>(in.byte() % 3));
+    case 3: {
+      const std::uint8_t t = in.byte() % 4;
+      retype(d, t == 3 ? Type::int64 : static_cast<Type>(t));
+      obj.store = t == 3 ? Object::Store::int32 : Object::Store::typed;
       break;
+    }
     case 4:
-      ds.erase(ds.begin() + (&d - ds.data()));
+      ds.erase(ds.begin() + (&obj - ds.data()));
       break;
     case 5: {
       const std::uint8_t k = in.byte();
       static const char* fresh[] = {"/extra", "/levels/extra", "/levels", "/levels/U/inner"};
-      const std::string to = (k & 0x80) ? fresh[k % 4] : ds[k % ds.size()].path;
+      const std::string to = (k & 0x80) ? fresh[k % 4] : ds[k % ds.size()].d.path;
       const std::string from = d.path;
       if (to == from) break;
       for (std::size_t i = 0; i < ds.size(); ++i)
-        if (ds[i].path == to) {
+        if (ds[i].d.path == to) {
           ds.erase(ds.begin() + static_cast<long>(i));
           break;
         }
       for (auto& x : ds)
-        if (x.path == from) {
-          x.path = to;
+        if (x.d.path == from) {
+          x.d.path = to;
           break;
         }
       break;
     }
     case 6: {
-      CheckpointDataset& o = ds[in.byte() % ds.size()];
+      Object& other = ds[in.byte() % ds.size()];
+      CheckpointDataset& o = other.d;
+      std::swap(obj.store, other.store);
       std::swap(d.type, o.type);
       std::swap(d.shape, o.shape);
       std::swap(d.reals, o.reals);
@@ -277,6 +318,9 @@ void mutate(std::vector<CheckpointDataset>& ds, Input& in) {
       for (std::size_t i = 0; i < count(d); ++i) set_value(d, i, v, to_int(v));
       break;
     }
+    case 8:
+      obj.store = Object::Store::group;
+      break;
   }
 }
 
@@ -296,31 +340,60 @@ bool same_datasets(const std::vector<CheckpointDataset>& a,
   return true;
 }
 
+/// Runs `read` and returns its checkpoint, or nothing with the CheckpointError's message in
+/// `refused`; any other exception is a contract violation.
+template <class Read>
+std::optional<io::Checkpoint> attempt(const char* what, Read&& read, std::string& refused) {
+  try {
+    return read();
+  } catch (const io::CheckpointError& e) {
+    refused = e.what();
+  } catch (const std::exception& e) {
+    contract_violation(std::string(what) + ": exception other than io::CheckpointError", e.what());
+  }
+  return std::nullopt;
+}
+
 }  // namespace
 
 extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
   const Base& b = base();
-  std::vector<CheckpointDataset> ds = b.datasets;
+  std::vector<Object> objects;
+  for (const CheckpointDataset& d : b.datasets) objects.push_back({d});
   Input in{data, size};
-  for (int k = 0; k < 16 && !in.done(); ++k) mutate(ds, in);
+  for (int k = 0; k < 16 && !in.done(); ++k) mutate(objects, in);
   try {
-    io::write_checkpoint_datasets(b.file, ds);
-  } catch (const io::CheckpointError&) {
+    write_objects(b.file, objects);
+  } catch (const io::Hdf5Error&) {
     return 0;  // a layout HDF5 cannot hold (e.g. a dataset below a dataset)
   }
-  io::Checkpoint ck;
+  // read_checkpoint (extents checked against the case before allocation) and load_checkpoint
+  // (structure only) + validate_checkpoint must agree: same verdict, same checkpoint.
+  std::string refused, refused_loose;
+  const std::optional<io::Checkpoint> ck = attempt(
+      "read_checkpoint", [&] { return io::read_checkpoint(b.file, b.expected); }, refused);
+  const std::optional<io::Checkpoint> loose = attempt(
+      "load_checkpoint + validate_checkpoint",
+      [&] {
+        io::Checkpoint c = io::load_checkpoint(b.file);
+        io::validate_checkpoint(c, b.expected, b.file.string());
+        return c;
+      },
+      refused_loose);
+  if (ck.has_value() != loose.has_value())
+    contract_violation(
+        "read_checkpoint and load_checkpoint + validate_checkpoint disagree",
+        "read_checkpoint: " + (ck ? std::string("accepted") : refused) +
+            "; load + validate: " + (loose ? std::string("accepted") : refused_loose));
+  if (!ck) return 0;
+  if (!same_datasets(io::encode_checkpoint(*ck), io::encode_checkpoint(*loose)))
+    contract_violation("read_checkpoint and load_checkpoint give different checkpoints",
+                       b.file.string());
   try {
-    ck = io::read_checkpoint(b.file, b.expected);
-  } catch (const io::CheckpointError&) {
-    return 0;
-  } catch (const std::exception& e) {
-    contract_violation("exception other than io::CheckpointError", e.what());
-  }
-  try {
-    io::validate_checkpoint(ck, b.expected, "read back");
-    io::write_checkpoint(b.file2, ck);
+    io::validate_checkpoint(*ck, b.expected, "read back");
+    io::write_checkpoint(b.file2, *ck);
     const io::Checkpoint again = io::read_checkpoint(b.file2, b.expected);
-    if (!same_datasets(io::encode_checkpoint(ck), io::encode_checkpoint(again)))
+    if (!same_datasets(io::encode_checkpoint(*ck), io::encode_checkpoint(again)))
       contract_violation("write + read changed an accepted checkpoint", b.file2.string());
   } catch (const std::exception& e) {
     contract_violation("an accepted checkpoint does not survive validation/rewrite", e.what());

@@ -1,8 +1,10 @@
 #include <gtest/gtest.h>
 
+#include <chrono>
 #include <filesystem>
 #include <fstream>
 
+#include "solver/app/case.hpp"
 #include "solver/app/outputs.hpp"
 
 namespace {
@@ -80,5 +82,68 @@ TEST(HistoryWriter, UnwritableDirectoryIsAClearError) {
     FAIL() << "no exception";
   } catch (const std::runtime_error& e) {
     EXPECT_NE(std::string(e.what()).find("/nonexistent-dir/history.csv"), std::string::npos);
+  }
+}
+
+// --- the case loader (app::parse_case) ------------------------------------------------------
+
+namespace {
+
+const char* const k_rectangle_case = R"([case]
+name = "t"
+mode = "steady"
+[mesh]
+body = "rectangle"
+level = 3
+[mesh.structured]
+nx = 1024
+ny = 1024
+[flow]
+physics = "euler"
+mach = 0.5
+[bc.left]
+type = "farfield"
+[bc.right]
+type = "farfield"
+[bc.bottom]
+type = "symmetry"
+[bc.top]
+type = "farfield"
+)";
+
+}  // namespace
+
+// Found by fuzz_config: `check` built structured meshes at full size to learn their tags (a
+// 3000 x 3000 rectangle took over 10 s and 1 GB under the sanitizers; at the limit of 2^24
+// cells it takes minutes and gigabytes).
+TEST(CaseConfig, StructuredMeshTagsComeWithoutBuildingTheMesh) {
+  const auto t0 = std::chrono::steady_clock::now();
+  const app::Case c = app::parse_case(core::Config::parse(k_rectangle_case, "rect.toml"));
+  const double seconds =
+      std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  EXPECT_EQ(c.mesh_tags, (std::vector<std::string>{"left", "right", "bottom", "top"}));
+  EXPECT_LT(seconds, 2.0) << "parse_case built the 2^24-cell mesh";
+  mesh::MeshConfig fp = c.mesh;
+  fp.body = "flat_plate";
+  EXPECT_EQ(app::mesh_tag_names(fp),
+            (std::vector<std::string>{"inflow", "outflow", "symmetry", "farfield", "wall"}));
+  fp.body = "box";
+  EXPECT_EQ(app::mesh_tag_names(fp), (std::vector<std::string>{"farfield"}));
+}
+
+// Found while reviewing the fuzz_config harness: `control = 1` was read as an absent [control]
+// table, i.e. a default PCAC controller was silently added.
+TEST(CaseConfig, ControlThatIsNotATableIsRefused) {
+  std::string text = std::string("control = 1\n") + k_rectangle_case;
+  const std::string steady = "mode = \"steady\"";
+  text.replace(text.find(steady), steady.size(), "mode = \"unsteady\"");
+  text += "[time]\nscheme = \"bdf2\"\ndt = 0.1\nt_end = 1.0\n[motion]\ntype = \"none\"\n";
+  try {
+    app::parse_case(core::Config::parse(text, "ctl.toml"));
+    FAIL() << "control = 1 accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("ctl.toml:1:11: control: expected a table, got a integer"),
+              std::string::npos)
+        << e.what();
   }
 }

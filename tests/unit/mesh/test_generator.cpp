@@ -1,5 +1,6 @@
 // Generated hybrid meshes: structure (check_mesh), quality thresholds, sizes per level, the
 // channel tags and geometry, config errors, wall distance against brute force.
+#include <fmt/format.h>
 #include <gtest/gtest.h>
 
 #include <algorithm>
@@ -7,6 +8,7 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <sstream>
 
 #include "mesh/generator.hpp"
 #include "mesh/gmsh_io.hpp"
@@ -199,6 +201,83 @@ TEST(GeneratorConfig, BadGeometryFailsBeforeMeshing) {
   } catch (const std::invalid_argument& e) {
     EXPECT_NE(std::string(e.what()).find("mesh.channel"), std::string::npos) << e.what();
   }
+}
+
+/// The resolved [mesh] table of `toml` (the [mesh] body) as TOML text.
+std::string resolved_mesh(const std::string& toml) {
+  auto cfg = core::Config::parse("[mesh]\n" + toml, "test.toml");
+  (void)mesh::parse_mesh_config(cfg.root().sub("mesh", "mesh"));
+  std::ostringstream s;
+  s << toml::toml_formatter{cfg.resolved()};
+  return s.str();
+}
+
+// Found by fuzz_config: the resolved configuration held both layers and layer_thickness, which
+// parse_mesh_config refused when it read it back ("give either layers or layer_thickness").
+TEST(GeneratorConfig, ResolvedLayersChoiceIsValidInput) {
+  for (const char* toml :
+       {"", "layers = 12", "layer_thickness = 0.02", "layers = 0\nlayer_thickness = 0.02"}) {
+    const std::string first = resolved_mesh(toml);
+    const auto body = first.substr(first.find("[mesh]\n") + 7);
+    std::string again;
+    ASSERT_NO_THROW(again = resolved_mesh(body)) << toml << "\n" << first;
+    EXPECT_EQ(again, first) << toml;
+  }
+  EXPECT_EQ(resolved_mesh("layers = 12").find("layer_thickness"), std::string::npos);
+  EXPECT_EQ(config("layers = 0\nlayer_thickness = 0.02").layer_thickness, 0.02);
+  try {
+    config("layers = 10\nlayer_thickness = 0.02");
+    ADD_FAILURE() << "layers > 0 with layer_thickness accepted";
+  } catch (const core::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_EQ(m.rfind("test.toml:3:", 0), 0u) << m;
+    EXPECT_NE(m.find("mesh.layer_thickness: give either layers > 0 or layer_thickness"),
+              std::string::npos)
+        << m;
+  }
+}
+
+TEST(GeneratorConfig, StructuredCellCountMatchesTheBuiltMesh) {
+  for (const char* body : {"rectangle", "box", "flat_plate"})
+    for (const char* variant : {"quad", "tri", "mixed", "perturbed"})
+      for (int level : {0, 1, 2}) {
+        const std::string toml = fmt::format(
+            "body = \"{}\"\nlevel = {}\n[mesh.structured]\nnx = 5\nny = 3\nupstream_cells = 2\n"
+            "variant = \"{}\"",
+            body, level, variant);
+        const mesh::MeshConfig c = config(toml);
+        EXPECT_EQ(mesh::structured_cells(c), mesh::build_mesh(c).n_cells()) << toml;
+      }
+  EXPECT_EQ(mesh::structured_cells(config("body = \"naca\"")), 0);
+}
+
+// Found by fuzz_config: nx = ny = 100000 passed the [mesh.structured] ranges and overflowed
+// int in the rectangle builder ((nx + 1) * (ny + 1) nodes; UBSan: signed integer overflow).
+TEST(GeneratorConfig, StructuredMeshSizeIsLimited) {
+  const auto rect = [](int level, int n, const char* variant) {
+    return fmt::format(
+        "body = \"rectangle\"\nlevel = {}\n[mesh.structured]\nnx = {}\nny = {}\nvariant = "
+        "\"{}\"",
+        level, n, n, variant);
+  };
+  // 4096 x 4096 = 2^24 quads at level 3 is the largest accepted; as triangles it is twice that.
+  EXPECT_EQ(mesh::structured_cells(config(rect(3, 1024, "quad"))), mesh::max_structured_cells);
+  EXPECT_THROW(config(rect(3, 1024, "tri")), core::ConfigError);
+  try {
+    config(rect(1, 100000, "quad"));
+    ADD_FAILURE() << "100000 x 100000 cells accepted";
+  } catch (const core::ConfigError& e) {
+    const std::string m = e.what();
+    EXPECT_NE(m.find("mesh.structured.nx: body = rectangle at level 1 has 10000000000 cells"),
+              std::string::npos)
+        << m;
+    EXPECT_NE(m.find("allowed: at most 16777216 cells"), std::string::npos) << m;
+  }
+  EXPECT_THROW(config("body = \"flat_plate\"\nlevel = 3\n[mesh.structured]\nnx = 100000\n"
+                      "ny = 100000"),
+               core::ConfigError);
+  EXPECT_THROW(config("body = \"box\"\nlevel = 3\n[mesh.structured]\nnx = 100000"),
+               core::ConfigError);
 }
 
 TEST(GeneratorConfig, FactoriesListed) {

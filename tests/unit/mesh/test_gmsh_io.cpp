@@ -115,6 +115,10 @@ std::vector<BadCase> bad_cases() {
   c.push_back({"no format first", join({lines.begin() + 8, lines.end()}), 1, "must start with"});
   c.push_back({"empty", "", 0, "empty file"});
   c.push_back({"unquoted name", with(6, "1 1 wall"), 6, "double quotes"});
+  // Found by fuzz_gmsh: a carriage return inside a name was read, and the writer then refused
+  // the tag (a mesh that reads must write back).
+  c.push_back({"control character in a name", with(6, "1 1 \"wa\rll\""), 6,
+               "control character 0x0d at column 8"});
   {
     auto l = base_lines();
     l[12] = "3 2 0 0";
@@ -155,6 +159,14 @@ std::vector<BadCase> bad_cases() {
     l[15] = "1 0 0 0 2 0 0 2 1 2 2 1 -2";
     c.push_back({"v4 curve in two groups", join(l), 16, "belongs to 2 physical groups"});
   }
+  {
+    // std::labs of the most negative long is undefined (it stayed negative: the curve's edges
+    // lost their tag).
+    auto l = v41_lines;
+    l[15] = "1 0 0 0 2 0 0 1 -9223372036854775808 2 1 -2";
+    c.push_back({"v4 curve physical tag out of range", join(l), 16,
+                 "physical tag = -9223372036854775808 is out of range"});
+  }
   return c;
 }
 
@@ -179,6 +191,16 @@ TEST(GmshIo, MalformedFilesGiveFileLineMessages) {
     EXPECT_NE(e.find(c.words), std::string::npos) << c.name << ": " << e;
   }
   EXPECT_EQ(read_error(join(base_lines())), "");
+}
+
+TEST(GmshIo, NegativeCurvePhysicalTagIsItsOrientation) {
+  std::string text = read_file(kSource / "tests/data/square_v41.msh");
+  const std::string curve = "1 0 0 0 2 0 0 1 1 2 1 -2";
+  ASSERT_NE(text.find(curve), std::string::npos);
+  text.replace(text.find(curve), curve.size(), "1 0 0 0 2 0 0 1 -1 2 1 -2");
+  const Mesh2D m = mesh::read_gmsh_text(text, "negative.msh");
+  ASSERT_EQ(m.tags, (std::vector<std::string>{"wall", "farfield"}));
+  EXPECT_EQ(m.faces_end(0) - m.faces_begin(0), 2);
 }
 
 TEST(GmshIo, RoundTripGivesTheSameMesh) {
