@@ -18,6 +18,7 @@
 #include "mesh/quality.hpp"
 #include "solver/app/commands.hpp"
 #include "solver/io/atomic_file.hpp"
+#include "solver/io/checkpoint.hpp"
 
 namespace app {
 
@@ -290,6 +291,9 @@ int cmd_run(const CommonOptions& o, const std::string& restart) {
     return run_unsteady(c, out, restart);
   } catch (const core::ConfigError& e) {
     return report_input_error(e);
+  } catch (const io::CheckpointError& e) {
+    std::cerr << "error: " << e.what() << "\n";  // an unusable --restart file: input error
+    return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";
     return 3;

@@ -9,10 +9,13 @@
 #include <cmath>
 #include <cstdlib>
 #include <iostream>
+#include <optional>
+#include <sstream>
 
 #include "ale/actuator.hpp"
 #include "mesh/gmsh_io.hpp"
 #include "solver/app/run.hpp"
+#include "solver/io/checkpoint.hpp"
 #include "solver/numerics/channel_diagnostics.hpp"
 #include "solver/numerics/probe.hpp"
 #include "solver/time/bdf.hpp"
@@ -82,11 +85,12 @@ int stop_after_meshing(Case& c, RunContext& ctx, const std::filesystem::path& ou
 }  // namespace
 
 int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& restart) {
-  if (!restart.empty())
-    throw std::runtime_error(
-        "--restart: checkpoints are not implemented yet (issue 6); run from t = 0");
   RunContext ctx(c, out);
-  if (c.controller) return stop_after_meshing(c, ctx, out);
+  if (c.controller) {
+    if (!restart.empty())
+      throw std::runtime_error("--restart: the closed loop is not in the runner yet (issue 6)");
+    return stop_after_meshing(c, ctx, out);
+  }
   // Without a controller the plunge input stays u = 0 (fully open): the mesh does not move, but
   // the motion is still checked so that a case refused here is refused before a long run.
   if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
@@ -95,7 +99,12 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   flow::FiniteVolume& fv = *ctx.fv;
   const auto names = flow::residual_names(fv.n_var());
 
-  flow::ProbeSet probes = flow::make_probe_set(ctx.built, c.probes);
+  // Without configured probes the default sensor needs an airfoil body; other meshes (imported
+  // boxes, the cylinder) then run without probes.
+  const bool airfoil = ctx.built.body && ctx.built.body->is_airfoil();
+  flow::ProbeSet probes = !c.probes.probes.empty() || airfoil
+                              ? flow::make_probe_set(ctx.built, c.probes)
+                              : flow::ProbeSet(fv.mesh(), {}, c.probes.follow_mesh);
   std::vector<std::string> probe_names;
   for (int i = 0; i < probes.size(); ++i) {
     probe_names.push_back(probes.spec(i).name);
@@ -108,7 +117,13 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
 
   OutputRegistry reg;
   declare_unsteady_outputs(reg, fv.n_var(), ctx.wall_tags, probe_names, channel != nullptr);
-  HistoryWriter hist(out / "history.csv", reg);
+
+  // Identity of the run for checkpoints: the reference (undeformed) mesh and the case sections.
+  const std::uint64_t mesh_hash = ctx.built.mesh.hash();
+  const std::uint64_t case_hash =
+      io::config_sections_hash(c.config.resolved(), io::case_hash_sections);
+  std::ostringstream config_text;
+  config_text << toml::toml_formatter{c.config.resolved()};
 
   flow::BdfIntegrator integ(fv, ctx.built.mesh, c.time, ctx.wall_tags);
   flow::MotionFunction motion;
@@ -116,6 +131,45 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   if (c.motion.type == "analytic_wave")
     motion = [&](double t, std::vector<mesh::Vec2>& x) { c.motion.wave.positions(t, x_ref, x); };
   integ.initialize(0.0, fv.freestream_field());
+  std::optional<double> restart_time;
+  if (!restart.empty()) {
+    const mesh::Mesh2D& m = ctx.built.mesh;
+    io::CheckpointExpectations ex;
+    ex.n_cells = m.n_cells();
+    ex.n_nodes = m.n_nodes();
+    ex.n_faces = m.n_faces();
+    ex.n_var = fv.n_var();
+    ex.mesh_hash = mesh_hash;
+    ex.case_hash = case_hash;
+    io::Checkpoint ck = io::read_checkpoint(restart, ex);
+    if (ck.has_controller)
+      throw io::CheckpointError(restart + ": holds a controller state, this case has no [control]");
+    int bad = -1;
+    if (!fv.admissible(ck.levels.U, &bad) ||
+        (ck.levels.has_previous && !fv.admissible(ck.levels.U_previous, &bad)))
+      throw io::CheckpointError(restart +
+                                ": dataset /levels/U: non-positive density or pressure "
+                                "in cell " +
+                                std::to_string(bad));
+    integ.restore(ck.levels);
+    restart_time = ck.time;
+    std::cout << fmt::format("restart: {} at step {}, t = {}\n", restart, ck.step, ck.time);
+  }
+  HistoryWriter hist(out / "history.csv", reg, restart_time);
+  auto write_checkpoint = [&] {
+    io::Checkpoint ck;
+    ck.code_version = bleedfoil_version();
+    ck.config_toml = config_text.str();
+    ck.mesh_hash = mesh_hash;
+    ck.case_hash = case_hash;
+    ck.step = integ.step_index();
+    ck.time = integ.time();
+    ck.levels = integ.levels();
+    io::write_checkpoint(out / "checkpoint.h5", ck);
+    // A restarted run starts without a factorization: drop ours too, so that both repeat the
+    // same refactorization policy from here (bit-identical continuation).
+    integ.invalidate_factorization();
+  };
   // Diagnostics (docs/running.md): BLEEDFOIL_TRACE_NEWTON=1 prints every Newton iterate.
   if (const char* tr = std::getenv("BLEEDFOIL_TRACE_NEWTON"); tr && std::string(tr) != "0")
     integ.set_newton_monitor([](const flow::SteadyIterate& it) {
@@ -125,9 +179,13 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
           it.iteration, it.cfl, it.rms[0], it.relative_drop, it.linear_iterations,
           it.refactored ? " F" : "", it.relaxation, it.wall_time);
     });
+  // A restarted run writes its fields as a series of its own (flow_rNNNNNN.xmf), so the series
+  // of the first run stays complete.
   std::unique_ptr<io::FieldSeriesWriter> fields;
   if (c.output.fields)
-    fields = std::make_unique<io::FieldSeriesWriter>(out, fv.mesh(), ctx.wall_tags);
+    fields = std::make_unique<io::FieldSeriesWriter>(
+        out, fv.mesh(), ctx.wall_tags,
+        restart_time ? fmt::format("flow_r{:06d}", integ.step_index()) : std::string("flow"));
   double last_field_time = -1.0;
   auto write_fields = [&](long n) {
     if (!fields || integ.time() <= last_field_time) return;
@@ -177,29 +235,44 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
           << fmt::format(
                  "{}step {:6d}/{}  t {:8.3f}  y {:9.5f}  CL {:9.5f}  CD {:9.5f}  newton {:2.0f}  "
                  "lin {:4.0f}  {:7.1f} s  ETA {:7.1f} s{}",
-                 tty ? "\r" : "", n, n_steps, integ.time(), reg.get("p[" + probe_names[0] + "]"),
+                 tty ? "\r" : "", n, n_steps, integ.time(),
+                 probe_names.empty() ? std::nan("") : reg.get("p[" + probe_names[0] + "]"),
                  reg.get("CL"), reg.get("CD"), reg.get("Newton_Iterations"),
                  reg.get("Linear_Solver_Iterations"), wall, eta, tty ? "" : "\n")
           << std::flush;
     }
   };
-  record(0, nullptr);
-  write_fields(0);
-  for (long n = 1; n <= n_steps; ++n) {
+  if (!restart_time) {
+    record(0, nullptr);
+    write_fields(0);
+  }
+  for (long n = integ.step_index() + 1; n <= n_steps; ++n) {
     flow::BdfStepReport rep;
     try {
       rep = integ.step(c.time.dt, motion);
     } catch (const flow::BdfStepError& e) {
       if (tty) std::cout << "\n";
       std::cerr << "error: " << e.what() << "\n";
-      write_fields(integ.step_index());  // the last good state (unless already written)
+      try {
+        write_fields(integ.step_index());  // the last good state (unless already written)
+        write_checkpoint();
+        std::cerr << fmt::format(
+            "wrote the last good state (step {}, t = {}) to {}/checkpoint.h5\n", integ.step_index(),
+            integ.time(), out.string());
+      } catch (const std::exception& w) {
+        std::cerr << "error: " << w.what() << "\n";
+      }
       return 3;
     }
     record(n, &rep);
     if (c.output.fields_every > 0 && n % c.output.fields_every == 0) write_fields(n);
+    if (n % c.output.checkpoint_every == 0 && n != n_steps) write_checkpoint();
   }
   if (tty) std::cout << "\n";
   if (c.output.fields_every == 0 || n_steps % c.output.fields_every != 0) write_fields(n_steps);
+  write_checkpoint();
+  std::cout << fmt::format("wrote {}/checkpoint.h5 (step {}, t = {})\n", out.string(),
+                           integ.step_index(), integ.time());
   return 0;
 }
 

@@ -95,6 +95,8 @@ class BdfIntegrator {
   long step_index() const { return m_lv.step; }
   const Eigen::VectorXd& state() const { return m_lv.U; }
   const TimeOptions& options() const { return m_opt; }
+  /// Drop the kept preconditioner factorization (at checkpoints: a restart starts without one).
+  void invalidate_factorization() { m_newton.invalidate_factorization(); }
   /// Called after every accepted Newton iteration of every (sub-)step (diagnostics).
   void set_newton_monitor(SteadyMonitor monitor) { m_monitor = std::move(monitor); }
 
