@@ -24,6 +24,27 @@ void fsync_path(const std::filesystem::path& p, bool directory) {
   if (rc != 0) sys_fail(p, "fsync failed");
 }
 
+/// Create (or truncate) `path` and write all of `bytes`; no fsync (write_atomic does it).
+void write_file_bytes(const std::filesystem::path& path, std::span<const std::byte> bytes) {
+  const int fd = ::open(path.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
+  if (fd < 0) sys_fail(path, "cannot create");
+  std::size_t done = 0;
+  while (done < bytes.size()) {
+    const ssize_t n = ::write(fd, bytes.data() + done, bytes.size() - done);
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      const int err = errno;
+      ::close(fd);
+      const std::string what = "write failed after " + std::to_string(done) + " of " +
+                               std::to_string(bytes.size()) + " bytes";
+      errno = err;
+      sys_fail(path, what);
+    }
+    done += static_cast<std::size_t>(n);
+  }
+  if (::close(fd) != 0) sys_fail(path, "close failed");
+}
+
 }  // namespace
 
 std::filesystem::path temporary_path(const std::filesystem::path& target) {
@@ -50,22 +71,14 @@ void write_atomic(const std::filesystem::path& target,
 }
 
 void write_text_atomic(const std::filesystem::path& target, std::string_view text) {
+  write_bytes_atomic(target, std::as_bytes(std::span(text.data(), text.size())));
+}
+
+void write_bytes_atomic(const std::filesystem::path& target, std::span<const std::byte> bytes,
+                        const std::function<void(const std::filesystem::path& tmp)>& verify) {
   write_atomic(target, [&](const std::filesystem::path& tmp) {
-    const int fd = ::open(tmp.c_str(), O_WRONLY | O_CREAT | O_TRUNC | O_CLOEXEC, 0644);
-    if (fd < 0) sys_fail(tmp, "cannot create");
-    std::size_t done = 0;
-    while (done < text.size()) {
-      const ssize_t n = ::write(fd, text.data() + done, text.size() - done);
-      if (n < 0) {
-        if (errno == EINTR) continue;
-        const int err = errno;
-        ::close(fd);
-        errno = err;
-        sys_fail(tmp, "write failed");
-      }
-      done += static_cast<std::size_t>(n);
-    }
-    if (::close(fd) != 0) sys_fail(tmp, "close failed");
+    write_file_bytes(tmp, bytes);
+    if (verify) verify(tmp);
   });
 }
 

@@ -9,7 +9,6 @@
 #include <limits>
 #include <sstream>
 
-#include "solver/io/atomic_file.hpp"
 #include "solver/io/hdf5.hpp"
 
 namespace io {
@@ -374,31 +373,29 @@ bool identical(const Checkpoint& a, const Checkpoint& b) {
          eq(a.policy_reals, b.policy_reals) && a.policy_ints == b.policy_ints;
 }
 
-/// write_atomic with HDF5/system errors turned into CheckpointError naming `path`; `verify`
-/// runs on the closed temporary file before the rename.
+/// write_hdf5_atomic (built in memory, then written, read back by `verify` and renamed) with
+/// HDF5/system errors turned into CheckpointError naming `path`.
 void write_datasets(const fs::path& path, const std::vector<CheckpointDataset>& datasets,
                     const std::function<void(const fs::path&)>& verify) {
   try {
-    write_atomic(path, [&](const fs::path& tmp) {
-      {
-        File f(tmp, File::Mode::truncate);
-        for (const CheckpointDataset& d : datasets) {
-          switch (d.type) {
-            case CheckpointDataset::Type::float64:
-              f.write(d.path, d.reals, d.shape);
-              break;
-            case CheckpointDataset::Type::int64:
-              f.write(d.path, d.ints, d.shape);
-              break;
-            case CheckpointDataset::Type::uint8:
-              f.write(d.path, d.bytes, d.shape);
-              break;
+    write_hdf5_atomic(
+        path,
+        [&](File& f) {
+          for (const CheckpointDataset& d : datasets) {
+            switch (d.type) {
+              case CheckpointDataset::Type::float64:
+                f.write(d.path, d.reals, d.shape);
+                break;
+              case CheckpointDataset::Type::int64:
+                f.write(d.path, d.ints, d.shape);
+                break;
+              case CheckpointDataset::Type::uint8:
+                f.write(d.path, d.bytes, d.shape);
+                break;
+            }
           }
-        }
-        f.flush();
-      }
-      if (verify) verify(tmp);
-    });
+        },
+        verify);
   } catch (const CheckpointError& e) {
     throw CheckpointError(path.string() +
                           ": checkpoint not written (the previous one, if any, is "

@@ -1,8 +1,13 @@
 #include "solver/io/hdf5.hpp"
 
+#include <unistd.h>
+
+#include <atomic>
 #include <cmath>
 #include <mutex>
 #include <sstream>
+
+#include "solver/io/atomic_file.hpp"
 
 namespace io {
 
@@ -85,6 +90,9 @@ std::string expected_str(const std::vector<long>& s) {
 /// Largest dataset a reader accepts (elements): protects against absurd extents.
 constexpr std::size_t max_elements = std::size_t{1} << 31;
 
+/// Growth step of an in-memory file's buffer (bytes).
+constexpr std::size_t in_memory_increment = std::size_t{1} << 20;
+
 }  // namespace
 
 void silence_hdf5_errors() {
@@ -107,24 +115,58 @@ void Handle::reset() {
   m_id = H5I_INVALID_HID;
 }
 
-File::File(const std::filesystem::path& path, Mode mode) : m_name(path.string()) {
+File::File(const std::filesystem::path& path, Mode) : m_name(path.string()) {
   silence_hdf5_errors();
-  hid_t id = H5I_INVALID_HID;
-  if (mode == Mode::truncate) {
-    id = H5Fcreate(m_name.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, H5P_DEFAULT);
-    if (id < 0) throw Hdf5Error(m_name + ": cannot create HDF5 file (" + hdf5_detail() + ")");
-  } else {
-    std::error_code ec;
-    if (!std::filesystem::is_regular_file(path, ec))
-      throw Hdf5Error(m_name + ": file does not exist or is not a regular file");
-    if (H5Fis_hdf5(m_name.c_str()) <= 0) {
-      H5Eclear2(H5E_DEFAULT);
-      throw Hdf5Error(m_name + ": not an HDF5 file");
-    }
-    id = H5Fopen(m_name.c_str(), mode == Mode::read ? H5F_ACC_RDONLY : H5F_ACC_RDWR, H5P_DEFAULT);
-    if (id < 0) throw Hdf5Error(m_name + ": cannot open HDF5 file (" + hdf5_detail() + ")");
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec))
+    throw Hdf5Error(m_name + ": file does not exist or is not a regular file");
+  if (H5Fis_hdf5(m_name.c_str()) <= 0) {
+    H5Eclear2(H5E_DEFAULT);
+    throw Hdf5Error(m_name + ": not an HDF5 file");
   }
+  const hid_t id = H5Fopen(m_name.c_str(), H5F_ACC_RDONLY, H5P_DEFAULT);
+  if (id < 0) throw Hdf5Error(m_name + ": cannot open HDF5 file (" + hdf5_detail() + ")");
   m_file = Handle(id, H5Fclose);
+}
+
+File File::in_memory(const std::string& name) {
+  silence_hdf5_errors();
+  // libhdf5 identifies open core-driver files by name and first tries to open an existing file
+  // of that name: give it one that is unique in the process and names no file on disk.
+  static std::atomic<unsigned long> serial{0};
+  const std::string internal =
+      name + ".in-memory-" + std::to_string(::getpid()) + "-" + std::to_string(serial++);
+  Handle fapl(H5Pcreate(H5P_FILE_ACCESS), H5Pclose);
+  if (!fapl.valid() || H5Pset_fapl_core(fapl.id(), in_memory_increment, 0) < 0)
+    throw Hdf5Error(name + ": cannot set up an in-memory HDF5 file (" + hdf5_detail() + ")");
+  const hid_t id = H5Fcreate(internal.c_str(), H5F_ACC_TRUNC, H5P_DEFAULT, fapl.id());
+  if (id < 0)
+    throw Hdf5Error(name + ": cannot create an in-memory HDF5 file (" + hdf5_detail() + ")");
+  return File(name, id);
+}
+
+FileImage File::image() {
+  if (H5Fflush(m_file.id(), H5F_SCOPE_LOCAL) < 0)
+    fail("file image", "cannot flush libhdf5's caches into it");
+  const ssize_t size = H5Fget_file_image(m_file.id(), nullptr, 0);
+  if (size < 0) fail("file image", "cannot get its size");
+  FileImage img;
+  img.size = static_cast<std::size_t>(size);
+  img.data = std::make_unique_for_overwrite<std::byte[]>(img.size);
+  if (H5Fget_file_image(m_file.id(), img.data.get(), img.size) != size)
+    fail("file image", "cannot copy it");
+  return img;
+}
+
+void write_hdf5_atomic(const std::filesystem::path& target, const std::function<void(File&)>& fill,
+                       const std::function<void(const std::filesystem::path& tmp)>& verify) {
+  FileImage img;
+  {
+    File f = File::in_memory(target.string());
+    fill(f);
+    img = f.image();
+  }  // closed (its memory freed) before the write
+  write_bytes_atomic(target, img.bytes(), verify);
 }
 
 File::~File() = default;
@@ -304,10 +346,6 @@ std::string File::read_attribute(const std::string& object_path, const std::stri
   if (H5Aread(attr.id(), type.id(), buf.data()) < 0) fail(where, "read failed");
   buf.resize(buf.find('\0') == std::string::npos ? size : buf.find('\0'));
   return buf;
-}
-
-void File::flush() {
-  if (H5Fflush(m_file.id(), H5F_SCOPE_GLOBAL) < 0) fail("/", "flush failed");
 }
 
 #define BF_IO_INSTANTIATE(T)                                              \

@@ -9,12 +9,25 @@
 ///
 /// Supported element types: double, std::int64_t, std::int32_t, std::uint8_t.
 /// Datasets are 1-D or 2-D, row-major (C order), contiguous.
+///
+/// Writing: every HDF5 file is built in memory (File::in_memory: the core driver without a
+/// backing store) and its image written by our own write(2) + fsync + rename path
+/// (write_hdf5_atomic). libhdf5 thus never does file I/O that can fail part-way: a full disk is
+/// an ordinary exception from the byte write, the in-memory file still closes cleanly, and the
+/// previous file under the target name stays valid. (When libhdf5 wrote the file itself, a
+/// failed write(2) left a half-closed file in its ID table, on which the library's shutdown at
+/// exit crashed.) Reading opens the file on disk, read-only.
 #include <hdf5.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <functional>
+#include <memory>
+#include <span>
 #include <stdexcept>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace io {
@@ -64,15 +77,26 @@ struct Array {
   std::size_t cols() const { return shape.size() < 2 ? 1 : shape[1]; }
 };
 
+/// The bytes of a complete HDF5 file, as File::image returns them.
+struct FileImage {
+  std::unique_ptr<std::byte[]> data;  ///< `size` bytes (not zero-filled before the copy)
+  std::size_t size = 0;
+  std::span<const std::byte> bytes() const { return {data.get(), size}; }
+};
+
 /// Expected extent along one axis: `any` or an exact value.
 inline constexpr long any_extent = -1;
 
 class File {
  public:
-  enum class Mode { read, read_write, truncate };
-  /// Open (read, read_write) or create/overwrite (truncate). Throws Hdf5Error naming the
-  /// file when it cannot be opened or is not an HDF5 file.
+  enum class Mode { read };
+  /// Open an existing file on disk read-only. Throws Hdf5Error naming the file when it does
+  /// not exist, is not an HDF5 file or cannot be opened.
   File(const std::filesystem::path& path, Mode mode);
+  /// A new, empty file in memory (core driver, no backing store: nothing is ever written to
+  /// disk by libhdf5). `name` appears in error messages only: normally the path the image will
+  /// be written to. Throws Hdf5Error naming it when libhdf5 cannot create the file.
+  static File in_memory(const std::string& name);
   File(File&&) noexcept = default;
   File& operator=(File&&) noexcept = default;
   ~File();
@@ -110,14 +134,25 @@ class File {
   /// Read a string attribute; throws Hdf5Error when missing or not a string.
   std::string read_attribute(const std::string& object_path, const std::string& name) const;
 
-  /// Flush buffers to the operating system (H5Fflush).
-  void flush();
+  /// The bytes of the complete file as it would be on disk (flushes libhdf5's caches into the
+  /// file first). Throws Hdf5Error naming the file when libhdf5 cannot produce the image.
+  FileImage image();
 
  private:
+  File(std::string name, hid_t id) : m_name(std::move(name)), m_file(id, H5Fclose) {}
   [[noreturn]] void fail(const std::string& path, const std::string& what) const;
   std::string m_name;
   Handle m_file;
 };
+
+/// Write an HDF5 file to `target` atomically: `fill` builds it in a File::in_memory named
+/// `target`, then its image is written with write_bytes_atomic (temporary file in the target's
+/// directory, fsync, rename); `verify(tmp)`, when given, runs on the complete temporary file
+/// before the rename. Exceptions from `fill` (Hdf5Error "TARGET: dataset /path: ...") and
+/// `verify` propagate; a failed write throws std::runtime_error "TARGET.tmp-PID: write failed
+/// after N of M bytes: REASON". On every failure `target` is untouched and no temporary remains.
+void write_hdf5_atomic(const std::filesystem::path& target, const std::function<void(File&)>& fill,
+                       const std::function<void(const std::filesystem::path& tmp)>& verify = {});
 
 /// Turn off HDF5's automatic error printing (idempotent; called by File).
 void silence_hdf5_errors();

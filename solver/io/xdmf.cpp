@@ -111,15 +111,6 @@ const char* xml_tail =
     "  </Domain>\n"
     "</Xdmf>\n";
 
-/// Writes an HDF5 file atomically through a File opened on the temporary path.
-template <class Fn>
-void write_h5_atomic(const fs::path& target, Fn&& fn) {
-  write_atomic(target, [&](const fs::path& tmp) {
-    File h5(tmp, File::Mode::truncate);
-    fn(h5);
-  });
-}
-
 void write_boundary(File& h5, const mesh::Mesh2D& mesh) {
   std::vector<std::int64_t> edges;
   std::vector<std::int32_t> tag;
@@ -167,7 +158,7 @@ void write_mesh(const fs::path& dir, const mesh::Mesh2D& mesh,
   std::vector<std::uint8_t> type(nc);
   for (std::size_t c = 0; c < nc; ++c) type[c] = static_cast<std::uint8_t>(mesh.cell_size(c));
   const bool has_wd = mesh.wall_distance.size() == nc;
-  write_h5_atomic(dir / "mesh.h5", [&](File& h5) {
+  write_hdf5_atomic(dir / "mesh.h5", [&](File& h5) {
     h5.create_group("/");
     h5.write_attribute("/", "format", "bleedfoil mesh 1");
     char hash[24];
@@ -293,7 +284,7 @@ FieldSeriesWriter::FieldSeriesWriter(fs::path dir, const mesh::Mesh2D& mesh,
     seg.push_back(mesh.faces[f].n1);
   }
   std::vector<std::int32_t> stag(m_surface_tag.begin(), m_surface_tag.end());
-  write_h5_atomic(topology_path(), [&](File& h5) {
+  write_hdf5_atomic(topology_path(), [&](File& h5) {
     h5.write_attribute("/", "format", "bleedfoil topology 1");
     h5.write(std::string("/topology/mixed"), mixed);
     write_boundary(h5, mesh);
@@ -324,7 +315,7 @@ void FieldSeriesWriter::write(const mesh::Mesh2D& mesh, int step, double time,
   e.step = step;
   e.time = time;
   e.file = m_prefix + stem + ".h5";
-  write_h5_atomic(m_dir / e.file, [&](File& h5) {
+  write_hdf5_atomic(m_dir / e.file, [&](File& h5) {
     h5.write_attribute("/", "time", fmt_double(time));
     h5.write_attribute("/", "step", std::to_string(step));
     h5.write(std::string("/geometry/xy"), node_xy(mesh), {static_cast<std::size_t>(m_n_nodes), 2});

@@ -7,7 +7,9 @@
 #include <unistd.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <fstream>
 #include <functional>
@@ -15,6 +17,7 @@
 
 #include "mesh/structured.hpp"
 #include "solver/io/checkpoint.hpp"
+#include "tests/unit/io/failing_writes.hpp"
 
 namespace fs = std::filesystem;
 using io::Checkpoint;
@@ -270,6 +273,33 @@ TEST(Checkpoint, WriteFailingMidwayLeavesThePreviousFile) {
   EXPECT_FALSE(has_tmp_file(dir.path));
   EXPECT_EQ(fs::file_size(p), old_size);
   expect_identical(io::read_checkpoint(p, expectations()), old_ck);
+}
+
+TEST(Checkpoint, WriteFailingMidwayThenExitDoesNotCrash) {
+  // The failure above in a child process that then leaves through exit(3), i.e. through
+  // libhdf5's shutdown, which crashed on the half-closed file when HDF5 wrote the file itself.
+  // A second write, with room again, must succeed in the same process.
+  TempDir dir("midway_exit");
+  io_test::expect_clean_exit(dir.path, [&] {
+    const fs::path p = dir.path / "checkpoint.h5";
+    const Checkpoint old_ck = full_checkpoint();
+    io::write_checkpoint(p, old_ck);
+    Checkpoint big = full_checkpoint();
+    big.extra_reals.assign(400000, 1.0);
+    std::string err;
+    {
+      io_test::FileSizeLimit full(256 * 1024);
+      ASSERT_TRUE(full.ok());
+      err = error_of([&] { io::write_checkpoint(p, big); });
+    }
+    EXPECT_NE(err.find(p.string() + ": checkpoint not written"), std::string::npos) << err;
+    EXPECT_NE(err.find("File too large"), std::string::npos) << err;  // strerror(EFBIG)
+    EXPECT_FALSE(has_tmp_file(dir.path));
+    expect_identical(io::read_checkpoint(p, expectations()), old_ck);
+    io::write_checkpoint(p, big);
+    expect_identical(io::load_checkpoint(p), big);
+    EXPECT_FALSE(has_tmp_file(dir.path));
+  });
 }
 
 TEST(Checkpoint, UnwritablePathIsAnErrorNamingTheFile) {
@@ -608,6 +638,60 @@ TEST(Checkpoint, GarbageAndMissingFilesGiveClearErrors) {
              "/geometry/xy", CheckpointDataset::Type::float64, {1, 2}, {0.0, 1.0}, {}, {}}});
   EXPECT_EQ(error_of([&] { io::read_checkpoint(p, expectations()); }),
             p.string() + ": dataset /format_version: missing");
+}
+
+// --- timing -------------------------------------------------------------------------------------
+
+TEST(Checkpoint, WriteTimeOf50kCells) {
+  // Prints the time of writing (and reading) a BDF2 checkpoint of a 50 000-cell mesh; no timed
+  // assertion (machines differ), but the file must read back bit for bit.
+  mesh::RectangleSpec s;
+  s.nx = 250;
+  s.ny = 200;
+  const mesh::Mesh2D m = mesh::rectangle(s);
+  ASSERT_EQ(m.n_cells(), 50000);
+  Checkpoint ck;
+  ck.code_version = "bench";
+  ck.config_toml = "[case]\nname = \"bench\"\n";
+  ck.mesh_hash = m.hash();
+  ck.step = ck.levels.step = 10;
+  ck.time = ck.levels.time = 0.3;
+  auto& lv = ck.levels;
+  const auto nu = static_cast<Eigen::Index>(m.n_cells()) * n_var;
+  lv.U.resize(nu);
+  lv.U_previous.resize(nu);
+  for (Eigen::Index i = 0; i < nu; ++i) {
+    lv.U[i] = tricky(static_cast<std::size_t>(i));
+    lv.U_previous[i] = tricky(static_cast<std::size_t>(i) + 1);
+  }
+  lv.has_previous = true;
+  lv.dt_previous = 0.03;
+  lv.x = m.nodes;
+  lv.x_previous = m.nodes;
+  lv.area_previous = m.cell_area;
+  lv.swept_previous.assign(static_cast<std::size_t>(m.n_faces()), 1e-7);
+  TempDir dir("timing");
+  const fs::path p = dir.path / "checkpoint.h5";
+  constexpr int repeats = 7;
+  std::vector<double> write_ms, read_ms;
+  for (int r = 0; r < repeats; ++r) {
+    const auto t0 = std::chrono::steady_clock::now();
+    io::write_checkpoint(p, ck);
+    const auto t1 = std::chrono::steady_clock::now();
+    const Checkpoint back = io::load_checkpoint(p);
+    const auto t2 = std::chrono::steady_clock::now();
+    write_ms.push_back(std::chrono::duration<double, std::milli>(t1 - t0).count());
+    read_ms.push_back(std::chrono::duration<double, std::milli>(t2 - t1).count());
+    if (r == 0) expect_identical(back, ck);
+  }
+  std::sort(write_ms.begin(), write_ms.end());
+  std::sort(read_ms.begin(), read_ms.end());
+  std::printf(
+      "[ timing   ] checkpoint of %d cells (%ju bytes): write median %.1f ms (min %.1f, max "
+      "%.1f), read median %.1f ms, %d repeats\n",
+      m.n_cells(), static_cast<std::uintmax_t>(fs::file_size(p)), write_ms[repeats / 2],
+      write_ms.front(), write_ms.back(), read_ms[repeats / 2], repeats);
+  EXPECT_FALSE(has_tmp_file(dir.path));
 }
 
 // --- case hash ----------------------------------------------------------------------------------

@@ -2,7 +2,9 @@
 #include <gtest/gtest.h>
 #include <unistd.h>
 
+#include <cerrno>
 #include <cmath>
+#include <cstring>
 #include <fstream>
 #include <limits>
 #include <map>
@@ -10,9 +12,11 @@
 #include <sstream>
 
 #include "mesh/mesh2d.hpp"
+#include "mesh/structured.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/hdf5.hpp"
 #include "solver/io/xdmf.hpp"
+#include "tests/unit/io/failing_writes.hpp"
 
 namespace fs = std::filesystem;
 
@@ -215,8 +219,7 @@ TEST(Hdf5, WriteReadRoundTripAllTypes) {
   const std::vector<std::int64_t> lv{-(std::int64_t{1} << 40), 0, 7};
   const std::vector<std::int32_t> iv{1, -2, 3, -4};
   const std::vector<std::uint8_t> uv{0, 255, 3};
-  {
-    io::File h5(f, io::File::Mode::truncate);
+  io::write_hdf5_atomic(f, [&](io::File& h5) {
     h5.write("/g/d2", dv, {3, 2});
     h5.write("/l", lv);
     h5.write("/g/h/i", iv, {2, 2});
@@ -225,7 +228,8 @@ TEST(Hdf5, WriteReadRoundTripAllTypes) {
     h5.write_attribute("/", "note", "hello world");
     h5.write_attribute("/g", "empty", "");
     h5.write_attribute("/", "note", "replaced");
-  }
+  });
+  EXPECT_FALSE(has_tmp_file(d));
   io::File h5(f, io::File::Mode::read);
   const auto d2 = h5.read<double>("/g/d2", {3, 2});
   EXPECT_EQ(d2.data, dv);
@@ -249,18 +253,18 @@ TEST(Hdf5, ErrorsNameTheFileAndDataset) {
   const TempDir td("errors");
   const fs::path& d = td.path;
   const fs::path f = d / "b.h5";
-  {
-    io::File h5(f, io::File::Mode::truncate);
+  io::write_hdf5_atomic(f, [&](io::File& h5) {
     h5.write("/x", std::vector<double>{1, std::nan(""), 3, 4}, {2, 2});
     h5.write("/n", std::vector<std::int64_t>{1, 2});
     h5.write("/u", std::vector<std::uint8_t>{1});
-    EXPECT_NE(error_of([&] { h5.write("/x", std::vector<double>{1}); }).find("already exists"),
-              std::string::npos);
+    // Errors while building the in-memory file name the target.
+    EXPECT_EQ(error_of([&] { h5.write("/x", std::vector<double>{1}); }),
+              f.string() + ": dataset /x: already exists");
     EXPECT_NE(error_of([&] {
                 h5.write("/y", std::vector<double>{1, 2, 3}, {2, 2});
               }).find("needs 4"),
               std::string::npos);
-  }
+  });
   const std::string fn = f.string();
   io::File h5(f, io::File::Mode::read);
   EXPECT_EQ(error_of([&] { h5.read<double>("/missing/z", {io::any_extent}); }),
@@ -296,6 +300,70 @@ TEST(Hdf5, ErrorsNameTheFileAndDataset) {
             (d / "text.h5").string() + ": not an HDF5 file");
 }
 
+TEST(Hdf5, FilesAreBuiltInMemoryAndWrittenWhole) {
+  const TempDir td("in_memory");
+  const fs::path& d = td.path;
+  const fs::path f = d / "m.h5";
+  io::FileImage image;
+  {
+    io::File h5 = io::File::in_memory(f.string());
+    EXPECT_EQ(h5.name(), f.string());
+    h5.write("/a/b", std::vector<double>{1.0, 2.0, 3.0});
+    h5.write_attribute("/a", "kind", "test");
+    image = h5.image();
+    // libhdf5 created nothing on disk: not the file, nor anything under another name.
+    EXPECT_TRUE(fs::is_empty(d));
+  }
+  EXPECT_TRUE(fs::is_empty(d));
+  ASSERT_GT(image.size, 8u);
+  ASSERT_EQ(image.bytes().size(), image.size);
+  const unsigned char signature[8] = {0x89, 'H', 'D', 'F', '\r', '\n', 0x1a, '\n'};
+  EXPECT_EQ(std::memcmp(image.data.get(), signature, 8), 0);
+  // The image is a complete file: the bytes written by write_hdf5_atomic are exactly it.
+  io::write_hdf5_atomic(f, [](io::File& h5) {
+    h5.write("/a/b", std::vector<double>{1.0, 2.0, 3.0});
+    h5.write_attribute("/a", "kind", "test");
+  });
+  EXPECT_EQ(fs::file_size(f), image.size);
+  io::File back(f, io::File::Mode::read);
+  EXPECT_EQ(back.read<double>("/a/b", {3}).data, (std::vector<double>{1.0, 2.0, 3.0}));
+  EXPECT_EQ(back.read_attribute("/a", "kind"), "test");
+  // Two in-memory files of the same name may be open at once.
+  io::File one = io::File::in_memory(f.string());
+  io::File two = io::File::in_memory(f.string());
+  one.write("/x", std::vector<std::int32_t>{1});
+  two.write("/x", std::vector<std::int32_t>{2});
+  EXPECT_GT(two.image().size, 0u);
+}
+
+TEST(Hdf5, FailedBuildLeavesThePreviousFileAndNoTemporary) {
+  const TempDir td("build_fails");
+  const fs::path& d = td.path;
+  const fs::path f = d / "keep.h5";
+  io::write_hdf5_atomic(f, [](io::File& h5) { h5.write("/v", std::vector<double>{7.0}); });
+  const std::string err = error_of([&] {
+    io::write_hdf5_atomic(f, [](io::File& h5) {
+      h5.write("/v", std::vector<double>{8.0});
+      h5.write("/v", std::vector<double>{9.0});
+    });
+  });
+  EXPECT_EQ(err, f.string() + ": dataset /v: already exists");
+  const std::string verify_err = error_of([&] {
+    io::write_hdf5_atomic(
+        f, [](io::File& h5) { h5.write("/v", std::vector<double>{8.0}); },
+        [](const fs::path& tmp) {
+          // The temporary is complete when verify runs.
+          io::File t(tmp, io::File::Mode::read);
+          EXPECT_EQ(t.read<double>("/v", {1}).data[0], 8.0);
+          throw std::runtime_error("rejected by verify");
+        });
+  });
+  EXPECT_EQ(verify_err, "rejected by verify");
+  EXPECT_FALSE(has_tmp_file(d));
+  io::File h5(f, io::File::Mode::read);
+  EXPECT_EQ(h5.read<double>("/v", {1}).data, std::vector<double>{7.0});
+}
+
 // --- atomic writes -----------------------------------------------------------------------------
 
 TEST(AtomicFile, ReplacesContentAndLeavesNoTemporary) {
@@ -317,6 +385,22 @@ TEST(AtomicFile, ReplacesContentAndLeavesNoTemporary) {
                std::runtime_error);
   EXPECT_EQ(read_text(f), "second, longer content\n");
   EXPECT_FALSE(has_tmp_file(d));
+  // A write that fails part-way (the disk fills up) names the file, the byte counts and the
+  // reason, and leaves the old file and no temporary.
+  {
+    const std::string big(256 * 1024, 'x');
+    std::string err;
+    {
+      io_test::FileSizeLimit full(64 * 1024);
+      ASSERT_TRUE(full.ok());
+      err = error_of([&] { io::write_text_atomic(f, big); });
+    }
+    EXPECT_EQ(err, io::temporary_path(f).string() +
+                       ": write failed after 65536 of 262144 bytes: " + std::strerror(EFBIG))
+        << err;
+    EXPECT_EQ(read_text(f), "second, longer content\n");
+    EXPECT_FALSE(has_tmp_file(d));
+  }
   // Unwritable location: error names the file.
   EXPECT_NE(error_of([&] {
               io::write_text_atomic(d / "no_dir" / "x.txt", "x");
@@ -404,25 +488,99 @@ TEST(WriteMesh, RejectsBadFieldsAndCorruptFiles) {
             std::string::npos);
   // A Mixed array with an unknown cell code.
   const fs::path bad = d / "bad.h5";
-  {
-    io::File h5(bad, io::File::Mode::truncate);
+  io::write_hdf5_atomic(bad, [](io::File& h5) {
     h5.write("/geometry/xy", std::vector<double>{0, 0, 1, 0, 0, 1}, {3, 2});
     h5.write("/topology/mixed", std::vector<std::int64_t>{4, 0, 1, 2, 7, 0, 1, 2});
-  }
+  });
   EXPECT_EQ(error_of([&] { io::read_mesh_h5(bad); }),
             bad.string() +
                 ": dataset /topology/mixed: unknown cell code 7 at offset 4 (allowed 4 = "
                 "triangle, 5 = quadrilateral)");
   const fs::path bad2 = d / "bad2.h5";
-  {
-    io::File h5(bad2, io::File::Mode::truncate);
+  io::write_hdf5_atomic(bad2, [](io::File& h5) {
     h5.write("/geometry/xy", std::vector<double>{0, 0, 1, 0, 0, 1}, {3, 2});
     h5.write("/topology/mixed", std::vector<std::int64_t>{4, 0, 1, 3});
-  }
+  });
   EXPECT_NE(error_of([&] {
               io::read_mesh_h5(bad2);
             }).find("/topology/mixed: node index 3 at offset 3 outside [0, 3)"),
             std::string::npos);
+}
+
+/// A 100 x 100 quad mesh: its mesh.h5 (~0.7 MB) and field files (~0.25 MB) exceed
+/// full_disk_bytes; the bottom side is the wall.
+mesh::Mesh2D large_mesh() {
+  mesh::RectangleSpec s;
+  s.nx = 100;
+  s.ny = 100;
+  s.tags = {"farfield", "farfield", "wall", "farfield"};
+  return mesh::rectangle(s);
+}
+constexpr rlim_t full_disk_bytes = 64 * 1024;
+
+TEST(WriteMesh, FailedWriteKeepsThePreviousFilesAndExitsCleanly) {
+  // The disk fills up while mesh.h5 is written: the error names the file, the previous mesh.h5
+  // and mesh.xmf stay, no temporary is left, and the process exits without a crash (checked in a
+  // child process that leaves through exit(3), i.e. through libhdf5's shutdown).
+  const TempDir td("mesh_full");
+  io_test::expect_clean_exit(td.path, [&] {
+    const fs::path& d = td.path;
+    const auto small = small_mixed_mesh();
+    io::write_mesh(d, small);
+    const std::string old_xmf = read_text(d / "mesh.xmf");
+    const auto big = large_mesh();
+    std::string err;
+    {
+      io_test::FileSizeLimit full(full_disk_bytes);
+      ASSERT_TRUE(full.ok());
+      err = error_of([&] { io::write_mesh(d, big); });
+    }
+    EXPECT_NE(err.find((d / "mesh.h5").string()), std::string::npos) << err;
+    EXPECT_NE(err.find("File too large"), std::string::npos) << err;  // strerror(EFBIG)
+    EXPECT_FALSE(has_tmp_file(d));
+    EXPECT_EQ(mesh::Mesh2D::build(io::read_mesh_h5(d / "mesh.h5")).hash(), small.hash());
+    EXPECT_EQ(read_text(d / "mesh.xmf"), old_xmf);
+    // Once there is room again the same call succeeds.
+    io::write_mesh(d, big);
+    EXPECT_EQ(mesh::Mesh2D::build(io::read_mesh_h5(d / "mesh.h5")).hash(), big.hash());
+    EXPECT_FALSE(has_tmp_file(d));
+  });
+}
+
+TEST(FieldSeriesWriter, FailedOutputKeepsTheSeriesValidAndExitsCleanly) {
+  const TempDir td("series_full");
+  io_test::expect_clean_exit(td.path, [&] {
+    const fs::path& d = td.path;
+    const auto m = large_mesh();
+    const auto nc = static_cast<std::size_t>(m.n_cells());
+    io::FieldSeriesWriter w(d, m, {"wall"});
+    const std::vector<double> rho(nc, 1.25);
+    w.write(m, 0, 0.0, {{"Density", 1, rho}}, {});
+    const std::string old_index = read_text(w.index_path());
+    const std::string old_surface_index = read_text(w.surface_index_path());
+    std::string err, topo_err;
+    {
+      io_test::FileSizeLimit full(full_disk_bytes);
+      ASSERT_TRUE(full.ok());
+      err = error_of([&] { w.write(m, 1, 0.1, {{"Density", 1, rho}}, {}); });
+      // The topology file of a new series fails the same way.
+      topo_err = error_of([&] { io::FieldSeriesWriter(d, m, {"wall"}, "other"); });
+    }
+    EXPECT_NE(err.find((d / "flow_000001.h5").string()), std::string::npos) << err;
+    EXPECT_NE(topo_err.find((d / "other_topology.h5").string()), std::string::npos) << topo_err;
+    EXPECT_FALSE(has_tmp_file(d));
+    EXPECT_FALSE(fs::exists(d / "flow_000001.h5"));
+    EXPECT_FALSE(fs::exists(d / "other_topology.h5"));
+    EXPECT_EQ(w.entries().size(), 1u);
+    EXPECT_EQ(read_text(w.index_path()), old_index);
+    EXPECT_EQ(read_text(w.surface_index_path()), old_surface_index);
+    // Once there is room again the series continues with the same output.
+    w.write(m, 1, 0.1, {{"Density", 1, rho}}, {});
+    EXPECT_EQ(w.entries().size(), 2u);
+    io::File f(d / "flow_000001.h5", io::File::Mode::read);
+    EXPECT_EQ(f.read<double>("/cells/Density", {static_cast<long>(nc)}).data, rho);
+    EXPECT_FALSE(has_tmp_file(d));
+  });
 }
 
 // --- time series -------------------------------------------------------------------------------
