@@ -7,6 +7,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <csignal>
 #include <cstdlib>
 #include <iostream>
 #include <optional>
@@ -23,6 +24,33 @@
 namespace app {
 
 namespace {
+
+/// Set by SIGINT/SIGTERM: the run finishes the current step, checkpoints and exits 0.
+volatile std::sig_atomic_t g_stop_signal = 0;
+extern "C" void on_stop_signal(int sig) {
+  g_stop_signal = sig;
+}
+
+/// Installs on_stop_signal for SIGINT and SIGTERM for the lifetime of the object (restores the
+/// previous handlers), so a second signal after the first one is handled the same way.
+struct StopSignals {
+  struct sigaction old_int {
+  }, old_term{};
+  StopSignals() {
+    g_stop_signal = 0;
+    struct sigaction sa {};
+    sa.sa_handler = on_stop_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &old_int);
+    sigaction(SIGTERM, &sa, &old_term);
+  }
+  ~StopSignals() {
+    sigaction(SIGINT, &old_int, nullptr);
+    sigaction(SIGTERM, &old_term, nullptr);
+  }
+  StopSignals(const StopSignals&) = delete;
+  StopSignals& operator=(const StopSignals&) = delete;
+};
 
 /// The blended plunge of a case, defaults placed at the channel constriction.
 ale::PlungeSpec plunge_spec(const ale::MotionConfig& m, const mesh::BuiltMesh& b) {
@@ -246,6 +274,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     record(0, nullptr);
     write_fields(0);
   }
+  const StopSignals stop_signals;
   for (long n = integ.step_index() + 1; n <= n_steps; ++n) {
     flow::BdfStepReport rep;
     try {
@@ -267,6 +296,17 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     record(n, &rep);
     if (c.output.fields_every > 0 && n % c.output.fields_every == 0) write_fields(n);
     if (n % c.output.checkpoint_every == 0 && n != n_steps) write_checkpoint();
+    if (g_stop_signal != 0 && n != n_steps) {
+      if (tty) std::cout << "\n";
+      write_fields(n);
+      write_checkpoint();
+      std::cout << fmt::format(
+          "stopped by {} after step {} (t = {}); wrote {}/checkpoint.h5; continue with: bleedfoil "
+          "run {} --out {} --restart {}/checkpoint.h5\n",
+          g_stop_signal == SIGINT ? "SIGINT" : "SIGTERM", n, integ.time(), out.string(),
+          c.config.file().string(), out.string(), out.string());
+      return 0;
+    }
   }
   if (tty) std::cout << "\n";
   if (c.output.fields_every == 0 || n_steps % c.output.fields_every != 0) write_fields(n_steps);
