@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <stdexcept>
 
 #include "solver/physics/inviscid.hpp"
@@ -596,6 +597,14 @@ bool FiniteVolume::admissible(const Eigen::VectorXd& U, int* worst_cell) const {
     }
   }
   return true;
+}
+
+std::string FiniteVolume::describe_cell(int cell) const {
+  if (cell < 0 || cell >= n_cells()) return "cell " + std::to_string(cell);
+  const Vec2& x = m_mesh.cell_centroid[cell];
+  char buf[96];
+  std::snprintf(buf, sizeof buf, "cell %d at (%.6g, %.6g)", cell, x.x(), x.y());
+  return buf;
 }
 
 Eigen::VectorXd FiniteVolume::freestream_field() const {

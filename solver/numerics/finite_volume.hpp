@@ -84,6 +84,8 @@ class FiniteVolume final : public DiscreteSystem {
   const std::vector<double>& cell_area() const override { return m_mesh.cell_area; }
   void spectral_radius(const Eigen::VectorXd& U, std::vector<double>& lambda) override;
   bool admissible(const Eigen::VectorXd& U, int* worst_cell = nullptr) const override;
+  /// "cell N at (x, y)" (centroid in the current mesh position, chords).
+  std::string describe_cell(int cell) const override;
 
   /// First-order residual (no reconstruction). The gradients entering the viscous face
   /// gradient and the SA source come from `U_gradients` (nullptr: from U).

@@ -16,6 +16,7 @@
 ///    its face neighbours) as the preconditioner matrix, in a BlockSparseMatrix whose pattern
 ///    is `pattern()`.
 #include <Eigen/Core>
+#include <string>
 #include <vector>
 
 #include "solver/linear/block_sparse_matrix.hpp"
@@ -49,6 +50,8 @@ class DiscreteSystem {
   /// True when every cell has positive density and pressure (and finite values). On false,
   /// `worst_cell` is the first offending cell.
   virtual bool admissible(const Eigen::VectorXd& U, int* worst_cell = nullptr) const = 0;
+  /// "cell N" plus whatever locates it (a mesh system adds the centroid), for messages.
+  virtual std::string describe_cell(int cell) const { return "cell " + std::to_string(cell); }
 };
 
 }  // namespace flow

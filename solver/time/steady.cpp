@@ -221,8 +221,9 @@ bool NewtonKrylovSolver::evaluate(const Eigen::VectorXd& U, const TimeTerm* time
     for (Eigen::Index j = 0; j < F.size(); ++j) {
       if (!std::isfinite(F[j])) {
         const std::string col = residual_names(nv)[j % nv];
-        *where = "non-finite residual at cell " + std::to_string(j / nv) + ", equation " +
-                 std::to_string(j % nv) + " (" + col.substr(4, col.size() - 5) + ")";
+        *where = "non-finite residual at " + m_sys.describe_cell(static_cast<int>(j / nv)) +
+                 ", equation " + std::to_string(j % nv) + " (" + col.substr(4, col.size() - 5) +
+                 ")";
         break;
       }
     }
@@ -259,8 +260,8 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
         std::to_string(time->rhs.size()) + ") differ from " + std::to_string(n) + " unknowns");
   int bad_cell = -1;
   if (!m_sys.admissible(U, &bad_cell))
-    throw SteadySolverError("steady solver: the initial state is not admissible at cell " +
-                            std::to_string(bad_cell));
+    throw SteadySolverError("steady solver: the initial state is not admissible at " +
+                            m_sys.describe_cell(bad_cell));
 
   if (!m_analyzed) {
     m_jac = m_sys.pattern();
@@ -324,8 +325,8 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     m_sys.spectral_radius(U, m_lambda);
     for (int i = 0; i < nc && failure.empty(); ++i) {
       if (!(m_lambda[i] > 0.0) || !std::isfinite(m_lambda[i])) {
-        failure = "spectral radius " + std::to_string(m_lambda[i]) + " at cell " +
-                  std::to_string(i) + " is not positive and finite";
+        failure = "spectral radius " + std::to_string(m_lambda[i]) + " at " +
+                  m_sys.describe_cell(i) + " is not positive and finite";
       }
       for (int k = 0; k < nv; ++k) m_diag[i * nv + k] = m_lambda[i] / cfl;
     }
@@ -393,7 +394,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
         if (all_finite(m_trial) && m_sys.admissible(m_trial, &bad_cell)) break;
         alpha *= 0.5;
         if (alpha < m_opt.min_relaxation) {
-          failure = "inadmissible state at cell " + std::to_string(bad_cell) +
+          failure = "inadmissible state at " + m_sys.describe_cell(bad_cell) +
                     " even with under-relaxation " + std::to_string(2.0 * alpha);
           break;
         }

@@ -5,6 +5,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdio>
 #include <cstring>
 #include <memory>
 #include <string>
@@ -19,6 +20,7 @@
 #include "solver/numerics/finite_volume.hpp"
 #include "solver/numerics/flow_config.hpp"
 #include "solver/numerics/forces.hpp"
+#include "solver/time/steady.hpp"
 
 namespace {
 
@@ -419,3 +421,31 @@ TEST(Performance, ResidualCostPerCell) {
 }
 
 }  // namespace
+
+TEST(FiniteVolumeMessages, CellsAreNamedWithTheirCentroid) {
+  // Divergence messages locate the cell: "cell N at (x, y)".
+  mesh::RectangleSpec spec;
+  spec.nx = 2;
+  spec.ny = 1;
+  const mesh::Mesh2D m = mesh::rectangle(spec);
+  const flow::FlowConfig f = make_flow("euler", 0.3, 1e6, 0.0);
+  flow::FiniteVolume fv(m, f, make_numerics(),
+                        make_bcs({"type = \"farfield\"", "type = \"farfield\"",
+                                  "type = \"farfield\"", "type = \"farfield\""},
+                                 f));
+  const mesh::Vec2 x = m.cell_centroid[1];
+  char expected[96];
+  std::snprintf(expected, sizeof expected, "cell 1 at (%.6g, %.6g)", x.x(), x.y());
+  EXPECT_EQ(fv.describe_cell(1), expected);
+  EXPECT_EQ(fv.describe_cell(7), "cell 7");  // out of range: no location
+  // And the Newton solver uses it: an inadmissible initial state names the location.
+  Eigen::VectorXd U = fv.freestream_field();
+  U[4] = -1.0;  // density of cell 1
+  flow::SteadyOptions o;
+  try {
+    flow::solve_steady(fv, U, o);
+    ADD_FAILURE() << "no error";
+  } catch (const flow::SteadySolverError& e) {
+    EXPECT_NE(std::string(e.what()).find(expected), std::string::npos) << e.what();
+  }
+}
