@@ -24,7 +24,9 @@ constexpr double kWalkClearance = 1e-8;
 /// Relative inflation of the tree boxes, so that the tolerance zone of every cell is inside them.
 constexpr double kBoxInflation = 1e-10;
 
-double cross(const Vec2& a, const Vec2& b) { return a[0] * b[1] - a[1] * b[0]; }
+double cross(const Vec2& a, const Vec2& b) {
+  return a[0] * b[1] - a[1] * b[0];
+}
 
 /// Closed test of p in the counter-clockwise triangle (a, b, c) with absolute tolerance tol on
 /// the signed distance to each edge line.
@@ -40,13 +42,15 @@ bool in_triangle(const Vec2& a, const Vec2& b, const Vec2& c, const Vec2& p, dou
   return true;
 }
 
-std::string fmt_point(const Vec2& p) { return fmt::format("({:.9g}, {:.9g})", p[0], p[1]); }
+std::string fmt_point(const Vec2& p) {
+  return fmt::format("({:.9g}, {:.9g})", p[0], p[1]);
+}
 
 bool valid_probe_name(const std::string& n) {
   if (n.empty()) return false;
   for (char ch : n) {
-    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') ||
-                    ch == '_' || ch == '-' || ch == '.';
+    const bool ok = (ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') ||
+                    (ch >= '0' && ch <= '9') || ch == '_' || ch == '-' || ch == '.';
     if (!ok) return false;
   }
   return true;
@@ -327,8 +331,8 @@ ProbeQuantity parse_probe_quantity(const std::string& word) {
   const auto names = probe_quantity_names();
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == word) return static_cast<ProbeQuantity>(i);
-  throw std::invalid_argument(fmt::format("unknown probe quantity '{}'; allowed: {}", word,
-                                          fmt::join(names, ", ")));
+  throw std::invalid_argument(
+      fmt::format("unknown probe quantity '{}'; allowed: {}", word, fmt::join(names, ", ")));
 }
 
 double probe_quantity(const double* W, ProbeQuantity q, const Freestream& fs) {
@@ -358,9 +362,9 @@ ProbeConfig ProbeConfig::parse(core::Section s, const mesh::Mesh2D* mesh) {
       s.numbers("x", std::vector<double>{}, core::Range::any(),
                 "Probe abscissae in the mesh as built, chords (empty: the default sensor on the "
                 "upper surface upstream of the channel outlet)");
-  const std::vector<double> ys = s.numbers(
-      "y", std::vector<double>{}, core::Range::any(),
-      "Probe ordinates in the mesh as built, chords (as many as probes.x)");
+  const std::vector<double> ys =
+      s.numbers("y", std::vector<double>{}, core::Range::any(),
+                "Probe ordinates in the mesh as built, chords (as many as probes.x)");
   pc.follow_mesh = s.boolean("follow_mesh", true,
                              "Probes move with the mesh motion (false: fixed points in space)");
   pc.where = s.pos("x");
@@ -379,8 +383,7 @@ ProbeConfig ProbeConfig::parse(core::Section s, const mesh::Mesh2D* mesh) {
     if (!a) s.fail("names", "expected an array of strings", kNameChars);
     for (std::size_t i = 0; i < a->size(); ++i) {
       const toml::node& e = *a->get(i);
-      if (!e.is_string())
-        s.fail("names", fmt::format("element {} is not a string", i), kNameChars);
+      if (!e.is_string()) s.fail("names", fmt::format("element {} is not a string", i), kNameChars);
       names.push_back(e.as_string()->get());
     }
   }
@@ -403,11 +406,12 @@ ProbeConfig ProbeConfig::parse(core::Section s, const mesh::Mesh2D* mesh) {
   };
   if (xs.size() != ys.size()) {
     const std::size_t i = std::min(xs.size(), ys.size());
-    s.fail(xs.size() < ys.size() ? "x" : "y",
-           fmt::format("has {} elements but probes.{} has {}: probe '{}' has no {}",
-                       std::min(xs.size(), ys.size()), xs.size() < ys.size() ? "y" : "x",
-                       std::max(xs.size(), ys.size()), name_of(i), xs.size() < ys.size() ? "x" : "y"),
-           "as many numbers in probes.x as in probes.y");
+    s.fail(
+        xs.size() < ys.size() ? "x" : "y",
+        fmt::format("has {} elements but probes.{} has {}: probe '{}' has no {}",
+                    std::min(xs.size(), ys.size()), xs.size() < ys.size() ? "y" : "x",
+                    std::max(xs.size(), ys.size()), name_of(i), xs.size() < ys.size() ? "x" : "y"),
+        "as many numbers in probes.x as in probes.y");
   }
   if (have_names && names.size() != n)
     s.fail("names", fmt::format("has {} names for {} probes (probes.x, probes.y)", names.size(), n),
@@ -463,8 +467,8 @@ mesh::Vec2 default_sensor_position(const mesh::BuiltMesh& built) {
         "the default sensor at x/c = {:.6g} on the upper surface {} has no \"wall\" face near it "
         "(nearest at distance {:.3g}); give probes.x and probes.y",
         xs, fmt_point(P), dbest));
-  const Vec2 Q = mesh::closest_point_on_segment(P, m.nodes[m.faces[best].n0],
-                                                m.nodes[m.faces[best].n1]);
+  const Vec2 Q =
+      mesh::closest_point_on_segment(P, m.nodes[m.faces[best].n0], m.nodes[m.faces[best].n1]);
   const int owner = m.faces[best].owner;
   const double height = m.cell_area[owner] / m.face_length[best];
   return Q - 0.5 * height * m.face_normal[best];  // the normal points out of the fluid
@@ -490,8 +494,8 @@ ProbeSet::ProbeSet(const mesh::Mesh2D& mesh, std::vector<ProbeSpec> specs, bool 
 }
 
 void ProbeSet::outside(int i) const {
-  throw std::invalid_argument(fmt::format("probe '{}' at {} lies outside the mesh",
-                                          m_specs[i].name, fmt_point(m_pos[i])));
+  throw std::invalid_argument(
+      fmt::format("probe '{}' at {} lies outside the mesh", m_specs[i].name, fmt_point(m_pos[i])));
 }
 
 void ProbeSet::locate() {

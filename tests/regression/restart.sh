@@ -8,38 +8,12 @@ set -u
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
-cat > "$tmp/case.toml" <<TOML
-[case]
-name = "restart-square"
-mode = "unsteady"
-[mesh]
-body = "file"
-file = "$src/tests/data/square_v41.msh"
-split = 1
-[flow]
-physics = "laminar"
-mach = 0.3
-reynolds = 1000.0
-[bc.wall]
-type = "wall"
-[bc.farfield]
-type = "farfield"
-[time]
-scheme = "bdf2"
-dt = 0.05
-t_end = 0.4
-[motion]
-type = "analytic_wave"
-amplitude = 0.01
-[output]
-fields = false
-checkpoint_every = 2
-TOML
+cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" "$tmp/"
 fail() { echo "FAIL: $*"; exit 1; }
-"$bin" run "$tmp/case.toml" --out "$tmp/full" > "$tmp/full.log" 2>&1 || { tail -5 "$tmp/full.log"; fail "full run"; }
-"$bin" run "$tmp/case.toml" --out "$tmp/part" --set time.t_end=0.2 > "$tmp/p1.log" 2>&1 || { tail -5 "$tmp/p1.log"; fail "first half"; }
+"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/full" > "$tmp/full.log" 2>&1 || { tail -5 "$tmp/full.log"; fail "full run"; }
+"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/part" --set time.t_end=0.2 > "$tmp/p1.log" 2>&1 || { tail -5 "$tmp/p1.log"; fail "first half"; }
 cp "$tmp/part/checkpoint.h5" "$tmp/half.h5"
-"$bin" run "$tmp/case.toml" --out "$tmp/part" --restart "$tmp/half.h5" > "$tmp/p2.log" 2>&1 || { tail -5 "$tmp/p2.log"; fail "restart"; }
+"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/part" --restart "$tmp/half.h5" > "$tmp/p2.log" 2>&1 || { tail -5 "$tmp/p2.log"; fail "restart"; }
 grep -q "restart: .* at step 4" "$tmp/p2.log" || { cat "$tmp/p2.log"; fail "restart message"; }
 /usr/bin/python3 - "$tmp/full/history.csv" "$tmp/part/history.csv" <<'PY' || exit 1
 import csv, sys
@@ -53,7 +27,7 @@ for i, (x, y) in enumerate(zip(strip(a), strip(b))):
 print("ok: 9 rows identical to the last digit")
 PY
 # A checkpoint of another mesh (split twice) is refused.
-out=$("$bin" run "$tmp/case.toml" --out "$tmp/other" --set mesh.split=2 --restart "$tmp/half.h5" 2>&1)
+out=$("$bin" run "$tmp/square_unsteady.toml" --out "$tmp/other" --set mesh.split=2 --restart "$tmp/half.h5" 2>&1)
 rc=$?
 [ $rc -eq 2 ] || { echo "$out"; fail "foreign checkpoint: exit $rc, expected 2"; }
 echo "$out" | grep -q "half.h5" || { echo "$out"; fail "message does not name the file"; }

@@ -5,35 +5,10 @@ set -u
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
-cat > "$tmp/case.toml" <<TOML
-[case]
-name = "signal-square"
-mode = "unsteady"
-[mesh]
-body = "file"
-file = "$src/tests/data/square_v41.msh"
-split = 1
-[flow]
-physics = "laminar"
-mach = 0.3
-reynolds = 1000.0
-[bc.wall]
-type = "wall"
-[bc.farfield]
-type = "farfield"
-[time]
-scheme = "bdf2"
-dt = 0.05
-t_end = 5000.0
-[motion]
-type = "analytic_wave"
-amplitude = 0.01
-[output]
-fields = false
-checkpoint_every = 1000000
-TOML
+cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" "$tmp/"
 fail() { echo "FAIL: $*"; exit 1; }
-"$bin" run "$tmp/case.toml" --out "$tmp/run" > "$tmp/log" 2>&1 &
+"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/run" --set time.t_end=5000 \
+  --set output.checkpoint_every=1000000 > "$tmp/log" 2>&1 &
 pid=$!
 for _ in $(seq 100); do [ -s "$tmp/run/history.csv" ] && break; sleep 0.1; done
 sleep 0.5
@@ -49,7 +24,7 @@ assert all(len(r) == len(rows[0]) for r in rows), "torn row"
 n = int(rows[-1][0]); assert 0 < n < 100000, n
 print("ok: stopped after step", n)
 PY
-"$bin" run "$tmp/case.toml" --out "$tmp/run" --restart "$tmp/run/checkpoint.h5" --set time.t_end=$(/usr/bin/python3 -c "
+"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/run" --restart "$tmp/run/checkpoint.h5" --set time.t_end=$(/usr/bin/python3 -c "
 import csv; r=list(csv.reader(open('$tmp/run/history.csv'))); print(float(r[-1][1]) + 0.25)") > "$tmp/log2" 2>&1 \
   || { tail -5 "$tmp/log2"; fail "restart after SIGINT"; }
 grep -q "wrote .*checkpoint.h5" "$tmp/log2" || fail "restart did not finish"

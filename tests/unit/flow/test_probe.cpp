@@ -39,8 +39,8 @@ flow::NumericsConfig make_numerics(const std::string& body = "") {
 
 /// The same condition on every tag of `m`.
 std::vector<std::unique_ptr<flow::BoundaryCondition>> all_bcs(const mesh::Mesh2D& m,
-                                                               const std::string& body,
-                                                               const flow::FlowConfig& f) {
+                                                              const std::string& body,
+                                                              const flow::FlowConfig& f) {
   std::vector<std::unique_ptr<flow::BoundaryCondition>> v;
   for (int t = 0; t < m.n_tags(); ++t) v.push_back(flow::make_boundary_condition(body, f));
   return v;
@@ -159,14 +159,12 @@ TEST_P(LinearReconstruction, ReproducedAtArbitraryPoints) {
               probes.size());
 }
 
-INSTANTIATE_TEST_SUITE_P(Meshes, LinearReconstruction,
-                         ::testing::Values(LinearCase{"tri_euler", mesh::CellPattern::triangles,
-                                                      "euler"},
-                                           LinearCase{"mixed_euler", mesh::CellPattern::mixed,
-                                                      "euler"},
-                                           LinearCase{"mixed_rans", mesh::CellPattern::mixed,
-                                                      "rans_sa"}),
-                         [](const auto& info) { return info.param.name; });
+INSTANTIATE_TEST_SUITE_P(
+    Meshes, LinearReconstruction,
+    ::testing::Values(LinearCase{"tri_euler", mesh::CellPattern::triangles, "euler"},
+                      LinearCase{"mixed_euler", mesh::CellPattern::mixed, "euler"},
+                      LinearCase{"mixed_rans", mesh::CellPattern::mixed, "rans_sa"}),
+    [](const auto& info) { return info.param.name; });
 
 // Without exact boundary values (far field) the reconstruction is still exact in the interior
 // cells, whose stencils contain cell values only.
@@ -258,8 +256,10 @@ TEST(ProbeSet, FollowsTheBlendedPlungeAndStaysInside) {
   const ale::BlendedPlunge plunge(ps, m.nodes);
   const Vec2 d = plunge.spec().direction;
   // Probes in the rigid core, across the blend and outside it.
-  std::vector<flow::ProbeSpec> specs = {{"core", Vec2(0.52, 0.47)}, {"blend1", Vec2(0.66, 0.5)},
-                                        {"blend2", Vec2(0.5, 0.24)},  {"blend3", Vec2(0.31, 0.7)},
+  std::vector<flow::ProbeSpec> specs = {{"core", Vec2(0.52, 0.47)},
+                                        {"blend1", Vec2(0.66, 0.5)},
+                                        {"blend2", Vec2(0.5, 0.24)},
+                                        {"blend3", Vec2(0.31, 0.7)},
                                         {"out", Vec2(0.93, 0.08)}};
   flow::ProbeSet moving(m, specs, true), fixed(m, specs, false);
   std::vector<int> cell0(specs.size());
