@@ -132,6 +132,15 @@ void Reader::fail(std::string_view key, const std::string& problem,
   throw ConfigError(key_path(key), where(key), problem, allowed);
 }
 
+void Reader::fail_at(std::string_view key, std::size_t index, const std::string& problem,
+                     const std::string& allowed) const {
+  const toml::node* n = node(key);
+  const toml::array* a = n ? n->as_array() : nullptr;
+  const toml::node* e = a && index < a->size() ? a->get(index) : nullptr;
+  throw ConfigError(key_path(key) + "[" + std::to_string(index) + "]", e ? e->source() : where(key),
+                    problem, allowed);
+}
+
 void Reader::record(std::string_view key, std::string type, std::string def, std::string allowed,
                     std::string_view doc) {
   m_known->insert(std::string(key));

@@ -107,6 +107,10 @@ class Reader {
   void finish() const;
   [[noreturn]] void fail(std::string_view key, const std::string& problem,
                          const std::string& allowed = "") const;
+  /// Throws for entry `index` of the array `key`: key path `key[index]`, the entry's source
+  /// region (the key's when the entry does not exist).
+  [[noreturn]] void fail_at(std::string_view key, std::size_t index, const std::string& problem,
+                            const std::string& allowed = "") const;
 
  private:
   const toml::node* node(std::string_view key) const;

@@ -1,5 +1,7 @@
 #include "control/controller.hpp"
 
+#include <algorithm>
+#include <charconv>
 #include <cmath>
 #include <cstring>
 #include <limits>
@@ -51,17 +53,91 @@ bool is_active(const ControllerConfig& c, std::int64_t k) {
   return static_cast<double>(k + 1) * c.sample_period >= c.start_time - 1e-9 * c.sample_period;
 }
 
+/// Shortest text that reads back as v (error messages).
+std::string text(double v) {
+  char buf[32];
+  const auto res = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, res.ptr);
+}
+
+/// "[lo, hi]" with the shortest texts (and -inf, inf).
+std::string range_text(double lo, double hi) {
+  return "[" + text(lo) + ", " + text(hi) + "]";
+}
+
+/// Row of c.schedule in force at sample j >= 1 (time j sample_period, with the tolerance of
+/// is_active), or -1 for u_init (before start_time or before the first row).
+std::ptrdiff_t schedule_row(const ControllerConfig& c, double j) {
+  const double t = j * c.sample_period + 1e-9 * c.sample_period;
+  if (t < c.start_time) return -1;
+  const auto it = std::upper_bound(c.schedule.begin(), c.schedule.end(), t,
+                                   [](double v, const ScheduleRow& r) { return v < r.t; });
+  return (it - c.schedule.begin()) - 1;
+}
+
+const Eigen::VectorXd& schedule_input(const ControllerConfig& c, double j) {
+  const std::ptrdiff_t i = schedule_row(c, j);
+  return i < 0 ? c.u_init : c.schedule[static_cast<std::size_t>(i)].u;
+}
+
+/// Reads control.schedule (type = schedule) into c.schedule; c's limits are already set.
+void parse_schedule(Reader& r, ControllerConfig& c) {
+  const auto rows = r.rows("schedule", std::nullopt, 2,
+                           "type = schedule: [t, u] rows, the input is u from time t on (t "
+                           "strictly increasing, u within [u_min, u_max]); u_init before the first "
+                           "row");
+  if (rows.empty())
+    r.fail("schedule", "needs at least one [t, u] row", "[[t0, u0], [t1, u1], ...]");
+  const std::string range = range_text(c.u_min(0), c.u_max(0));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    const double t = rows[i][0], u = rows[i][1];
+    if (i > 0 && !(t > rows[i - 1][0]))
+      r.fail_at("schedule", i,
+                "t = " + text(t) + " is not greater than t = " + text(rows[i - 1][0]) + " of row " +
+                    std::to_string(i - 1),
+                "times strictly increasing");
+    if (u < c.u_min(0) || u > c.u_max(0))
+      r.fail_at("schedule", i, "u = " + text(u) + " is outside [u_min, u_max]", range);
+    c.schedule.push_back({t, vec1(u)});
+  }
+  // Move limits: the input changes only at the samples next to a row time or start_time, so
+  // checking those samples (and their neighbours, against rounding) checks every sample.
+  if ((c.du_min.array() == -kInf).all() && (c.du_max.array() == kInf).all()) return;
+  std::vector<double> js{1.0, std::ceil(c.start_time / c.sample_period)};
+  for (const auto& row : c.schedule) js.push_back(std::ceil(row.t / c.sample_period));
+  const std::size_t n = js.size();
+  for (std::size_t i = 0; i < n; ++i) js.push_back(js[i] - 1.0), js.push_back(js[i] + 1.0);
+  std::sort(js.begin(), js.end());
+  js.erase(std::unique(js.begin(), js.end()), js.end());
+  Eigen::VectorXd prev = c.u_init;
+  for (double j : js) {
+    if (j < 1.0) continue;
+    const Eigen::VectorXd& u = schedule_input(c, j);
+    const Eigen::VectorXd du = u - prev;
+    if ((du.array() < c.du_min.array()).any() || (du.array() > c.du_max.array()).any())
+      r.fail_at("schedule", static_cast<std::size_t>(schedule_row(c, j)),
+                "the input steps from " + text(prev(0)) + " to " + text(u(0)) +
+                    " at t = " + text(j * c.sample_period) + ", a change of " + text(du(0)) +
+                    " outside [du_min, du_max]",
+                range_text(c.du_min(0), c.du_max(0)));
+    prev = u;
+  }
+}
+
 }  // namespace
 
 ControllerConfig parse_controller_config(const toml::table* table, toml::table& resolved,
                                          std::vector<KeyDoc>* docs, const std::string& path) {
   Reader r(table, path, &resolved, docs);
   ControllerConfig c;
-  const std::string type = r.choice("type", {"pcac", "pcaci", "pi"}, "pcac",
-                                    "controller: PCAC, PCAC with increment optimisation, or PI");
+  const std::string type =
+      r.choice("type", {"pcac", "pcaci", "pi", "schedule"}, "pcac",
+               "controller: PCAC, PCAC with increment optimisation, PI, or an open-loop input "
+               "schedule (plant step tests)");
   c.type = type == "pcac"    ? ControllerType::pcac
            : type == "pcaci" ? ControllerType::pcaci
-                             : ControllerType::pi;
+           : type == "pi"    ? ControllerType::pi
+                             : ControllerType::schedule;
   c.sample_period = r.number("sample_period", 1.0, Interval::positive(),
                              "time between controller samples (time units)");
   c.start_time = r.number("start_time", 0.0, Interval::non_negative(),
@@ -89,6 +165,10 @@ ControllerConfig parse_controller_config(const toml::table* table, toml::table& 
   if (!(y_min < y_max)) r.fail("y_max", "must be greater than y_min", "> y_min");
   c.u_init = vec1(u_init), c.u_min = vec1(u_min), c.u_max = vec1(u_max);
   c.du_min = vec1(du_min), c.du_max = vec1(du_max), c.y_min = vec1(y_min), c.y_max = vec1(y_max);
+  if (c.type == ControllerType::schedule)
+    parse_schedule(r, c);
+  else
+    r.reject({"schedule"}, "type = " + type);
 
   c.n_hat = static_cast<int>(
       r.integer("n_hat", 2, Interval::closed(1, 20), "model order of the identified ARX model"));
@@ -168,6 +248,10 @@ std::uint64_t config_hash(const ControllerConfig& c) {
   h.num(o.lambda), h.num(o.eta), h.num(static_cast<std::int64_t>(o.tau_n));
   h.num(static_cast<std::int64_t>(o.tau_d)), h.num(o.g0), h.num(o.p_max);
   h.num(c.kp), h.num(c.ki);
+  if (!c.schedule.empty()) {  // (the fingerprints of the other types stay as they were)
+    h.num(static_cast<std::int64_t>(c.schedule.size()));
+    for (const auto& row : c.schedule) h.num(row.t), h.mat(row.u);
+  }
   return h.h;
 }
 
@@ -423,6 +507,50 @@ class Pi final : public Controller {
   Diagnostics m_diag;
 };
 
+/// Open-loop schedule: u_{k+1} = u(t_{k+1}); the measurement and the commands are ignored.
+class Schedule final : public Controller {
+ public:
+  explicit Schedule(const ControllerConfig& c) : m_c(c), m_hash(config_hash(c)) {
+    if (c.schedule.empty()) throw std::invalid_argument("type = schedule needs schedule rows");
+    for (std::size_t i = 0; i < c.schedule.size(); ++i) {
+      const ScheduleRow& row = c.schedule[i];
+      if (!std::isfinite(row.t) || (i > 0 && !(row.t > c.schedule[i - 1].t)) ||
+          row.u.size() != c.m || !row.u.allFinite() || (row.u.array() < c.u_min.array()).any() ||
+          (row.u.array() > c.u_max.array()).any())
+        throw std::invalid_argument("schedule row " + std::to_string(i) +
+                                    ": t must be finite and increasing, u (m entries) within "
+                                    "[u_min, u_max]");
+    }
+    m_diag.qp_status = "schedule";
+  }
+  Eigen::VectorXd update(const Eigen::VectorXd& /*y*/, const Eigen::MatrixXd& /*cmd*/) override {
+    ++m_k;
+    return schedule_input(m_c, static_cast<double>(m_k));
+  }
+  const Diagnostics& diagnostics() const override { return m_diag; }
+  const ControllerConfig& config() const override { return m_c; }
+  ControllerState save() const override {
+    ControllerState s;
+    s.config_hash = m_hash;
+    s.ints = {m_k};
+    return s;
+  }
+  void restore(const ControllerState& s) override {
+    if (s.config_hash != m_hash)
+      throw std::invalid_argument(
+          "controller state was saved with a different [control] configuration");
+    if (s.ints.size() != 1 || !s.reals.empty() || s.ints[0] < 0)
+      throw std::invalid_argument("controller state has the wrong size");
+    m_k = s.ints[0];
+  }
+
+ private:
+  ControllerConfig m_c;
+  std::uint64_t m_hash;
+  std::int64_t m_k = 0;  // samples done: the next update is sample m_k
+  Diagnostics m_diag;
+};
+
 }  // namespace
 
 std::unique_ptr<Controller> make_controller(const ControllerConfig& c) {
@@ -433,6 +561,8 @@ std::unique_ptr<Controller> make_controller(const ControllerConfig& c) {
       return std::make_unique<Pcac>(c, true);
     case ControllerType::pi:
       return std::make_unique<Pi>(c);
+    case ControllerType::schedule:
+      return std::make_unique<Schedule>(c);
   }
   throw std::invalid_argument("unknown controller type");
 }

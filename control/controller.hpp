@@ -1,6 +1,7 @@
 #pragma once
-/// Controllers of the bleed channel: PCAC, PCACi (predictive cost adaptive control) and PI,
-/// behind one interface (docs/pcac.md, docs/control.md).
+/// Controllers of the bleed channel: PCAC, PCACi (predictive cost adaptive control), PI and an
+/// open-loop input schedule (plant step tests), behind one interface (docs/pcac.md,
+/// docs/control.md).
 ///
 /// Timing: at sample k the controller receives y_k (u_k is the input it returned at k-1, or
 /// u_init) and returns u_{k+1}. PCAC: RLS on (u, y) -> theta_{k+1}; predictor Y = Gamma + T U;
@@ -8,6 +9,9 @@
 /// dUmin <= dU <= dUmax, ymin - eps <= Y <= ymax + eps, eps >= 0, with dU = D_1 U - [u_k; 0..].
 /// PCACi optimises V (U = 1 (x) u_k + (L (x) I) V), weights dV = D_1 V - [v_k; 0..] with R and
 /// bounds V by the move limits. PI: velocity form with saturated increment and output.
+/// Schedule: sample k is at t_k = k sample_period; u_{k+1} = u(t_{k+1}) with u(t) piecewise
+/// constant (u_init before the first row and before start_time, rows[i].u on
+/// [rows[i].t, rows[i+1].t)); y and the commands are ignored.
 /// On a QP failure the input is held (clipped to the limits) and the reason recorded.
 #include <toml++/toml.h>
 
@@ -23,7 +27,13 @@
 
 namespace control {
 
-enum class ControllerType { pcac, pcaci, pi };
+enum class ControllerType { pcac, pcaci, pi, schedule };
+
+/// One row of an open-loop schedule: the input is u (m) from time t on.
+struct ScheduleRow {
+  double t = 0.0;
+  Eigen::VectorXd u;
+};
 
 /// Every parameter of the [control] table.
 struct ControllerConfig {
@@ -43,6 +53,9 @@ struct ControllerConfig {
   RlsOptions rls;
   int qp_max_iterations = 0;  ///< 0 = automatic bound
   double kp = 0.0, ki = 0.0;  ///< PI gains per sample
+  /// type = schedule: rows with t strictly increasing (time units of the case), every u within
+  /// [u_min, u_max] and every change between samples within [du_min, du_max].
+  std::vector<ScheduleRow> schedule;
 };
 
 /// Parses the [control] table (null = absent). Fills `resolved` with every effective value and
@@ -63,9 +76,10 @@ struct ControllerState {
 
 /// What the last update did.
 struct Diagnostics {
-  Eigen::VectorXd theta;           ///< identified coefficients (empty for PI)
-  double lambda = 1.0;             ///< forgetting factor used
-  std::string qp_status = "none";  ///< "optimal", "infeasible", ..., "inactive" before start, "pi"
+  Eigen::VectorXd theta;  ///< identified coefficients (empty for PI and schedule)
+  double lambda = 1.0;    ///< forgetting factor used
+  /// "optimal", "infeasible", ..., "inactive" before start, "pi", "schedule"
+  std::string qp_status = "none";
   int qp_iterations = 0;
   Eigen::VectorXd predicted_y;  ///< l p predicted outputs (offset added back)
   Eigen::VectorXd planned_u;    ///< l m planned inputs

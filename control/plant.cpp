@@ -3,6 +3,7 @@
 #include <cmath>
 #include <limits>
 #include <numbers>
+#include <sstream>
 #include <stdexcept>
 
 namespace control {
@@ -235,6 +236,27 @@ double Plant::measure(double u_k) {
 void Plant::advance() {
   if (m_c.model.state_space) m_x = m_c.model.A * m_x + m_c.model.B * m_u[0];
   ++m_k;
+}
+
+std::string loop_csv_header(const ControllerConfig& c) {
+  const bool adaptive = c.type == ControllerType::pcac || c.type == ControllerType::pcaci;
+  const int n = adaptive ? theta_size(c.n_hat, c.p, c.m) : 0;
+  std::string s = "k,t,r,y,e,u,lambda";
+  for (int i = 1; i <= n; ++i) {
+    s += ",theta_";
+    s += std::to_string(i);
+  }
+  s += ",qp_status,qp_iterations";
+  return s;
+}
+
+std::string loop_csv_row(const LoopRow& r) {
+  std::ostringstream s;
+  s.precision(17);
+  s << r.k << "," << r.t << "," << r.r << "," << r.y << "," << r.e << "," << r.u << "," << r.lambda;
+  for (Eigen::Index i = 0; i < r.theta.size(); ++i) s << "," << r.theta[i];
+  s << "," << r.qp_status << "," << r.qp_iterations;
+  return s.str();
 }
 
 void run_loop(Plant& plant, Controller& ctl, const LoopConfig& loop, long first_k,

@@ -95,6 +95,12 @@ struct LoopRow {
   int qp_iterations;
 };
 
+/// control.csv, the closed-loop record of `bleedfoil control` and of `bleedfoil run`: header
+/// "k,t,r,y,e,u,lambda[,theta_1..theta_N],qp_status,qp_iterations" (theta columns for PCAC and
+/// PCACi: N = theta_size(n_hat, p, m)), and one row per sample (doubles with 17 digits).
+std::string loop_csv_header(const ControllerConfig& c);
+std::string loop_csv_row(const LoopRow& r);
+
 /// Runs the loop for `steps` samples, calling `on_row` after each. `u_k` in a row is the input
 /// applied over [k, k+1). If `stop_after` >= 0, returns after that many rows (for restart tests).
 void run_loop(Plant& plant, Controller& ctl, const LoopConfig& loop, long first_k,

@@ -88,7 +88,7 @@ Case load_case(const std::string& file, const std::vector<std::string>& override
 }
 
 Case parse_case(core::Config config) {
-  Case c{std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Case c{std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   core::Section root = c.config.root();
   c.info = parse_case_info(root.sub("case", "Case identity and regime"));
   core::Section mesh_section =
@@ -129,7 +129,22 @@ Case parse_case(core::Config config) {
       for (const auto& d : docs)
         core::KeyRegistry::global().record({d.path, d.type, d.def, d.allowed, d.doc});
       root.adopt("control", resolved, "Controller (PCAC, PCACi, PI)");
+      const auto* type = resolved["type"].as_string();
+      const bool feedback = !type || type->get() != "schedule";
+      if (feedback && !root.has("setpoint"))
+        root.fail("setpoint",
+                  "a [control] case needs a [setpoint] table (what the sensor pressure should be)",
+                  "[setpoint] with kind and reference");
     }
+    if (root.has("setpoint")) {
+      if (!c.controller)
+        root.fail("setpoint", "only with a [control] section",
+                  "remove [setpoint] or add [control]");
+      c.setpoint = SetpointConfig::parse(
+          root.sub("setpoint", "Setpoint commands of the closed loop (with [control])"));
+    }
+    c.initial = InitialConfig::parse(
+        root.sub("initial", "Initial flow of an unsteady run (default: the freestream)"));
   }
   c.forces = parse_forces(root.sub("forces", "Force and moment reference"));
   c.output = parse_output(root.sub("output", "Output cadences"));

@@ -3,7 +3,8 @@
 /// parse its own section. The one place that knows which sections exist.
 ///
 /// Sections: [case] (name, mode), [mesh], [flow], [numerics], [bc.<tag>] (one per mesh tag),
-/// [steady] (mode = "steady") or [time] + [motion] (+ [control]) (mode = "unsteady"), [forces],
+/// [steady] (mode = "steady") or [time] + [motion] (+ [probes], [initial], [control] +
+/// [setpoint]) (mode = "unsteady"), [forces],
 /// [output].
 #include <memory>
 #include <string>
@@ -12,6 +13,7 @@
 #include "ale/motion_config.hpp"
 #include "control/controller.hpp"
 #include "mesh/mesh_config.hpp"
+#include "solver/app/closed_loop.hpp"
 #include "solver/core/config.hpp"
 #include "solver/numerics/bc.hpp"
 #include "solver/numerics/flow_config.hpp"
@@ -52,6 +54,9 @@ struct Case {
   ale::MotionConfig motion;                             ///< unsteady only
   std::optional<control::ControllerConfig> controller;  ///< [control], unsteady only
   flow::ProbeConfig probes;  ///< [probes], unsteady only (empty: the default sensor)
+  /// [setpoint], required with a feedback [control] (not with type = "schedule").
+  std::optional<SetpointConfig> setpoint;
+  InitialConfig initial;  ///< [initial], unsteady only (empty: start from the freestream)
   flow::ForceReference forces;
   OutputOptions output;
   /// Builds the boundary conditions indexed by `tags` (the mesh's tag order).

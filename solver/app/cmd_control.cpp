@@ -68,12 +68,7 @@ int cmd_control(const CommonOptions& o) {
     csv.precision(17);
     auto ctl = control::make_controller(cc.control);
     control::Plant plant(cc.plant, cc.control.u_init(0));
-    const Eigen::Index N = cc.control.type == control::ControllerType::pi
-                               ? 0
-                               : control::theta_size(cc.control.n_hat, cc.control.p, cc.control.m);
-    csv << "k,t,r,y,e,u,lambda";
-    for (Eigen::Index i = 1; i <= N; ++i) csv << ",theta_" << i;
-    csv << ",qp_status,qp_iterations\n" << std::flush;
+    csv << control::loop_csv_header(cc.control) << "\n" << std::flush;
     double u_now = cc.control.u_init(0);
     long failures = 0, violations = 0;
     double sum_e2 = 0.0;
@@ -82,11 +77,9 @@ int cmd_control(const CommonOptions& o) {
     control::run_loop(
         plant, *ctl, cc.loop, 0,
         [&](const control::LoopRow& r) {
-          csv << r.k << "," << r.t << "," << r.r << "," << r.y << "," << r.e << "," << r.u << ","
-              << r.lambda;
-          for (Eigen::Index i = 0; i < N; ++i) csv << "," << r.theta[i];
-          csv << "," << r.qp_status << "," << r.qp_iterations << "\n" << std::flush;
-          if (r.qp_status != "optimal" && r.qp_status != "inactive" && r.qp_status != "pi")
+          csv << control::loop_csv_row(r) << "\n" << std::flush;
+          if (r.qp_status != "optimal" && r.qp_status != "inactive" && r.qp_status != "pi" &&
+              r.qp_status != "schedule")
             ++failures;
           if (r.u < umin || r.u > umax || !std::isfinite(r.u)) ++violations;
           sum_e2 += r.e * r.e;

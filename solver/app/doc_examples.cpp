@@ -87,6 +87,74 @@ centre = [0.1, 0.02]
 direction = [0.0, 1.0]
 [control]
 type = "pcaci"
+[setpoint]
+kind = "constant"
+reference = "initial"
+value = -0.01
+[initial]
+)",
+    // The same with a PI controller and a table of setpoint steps.
+    R"([case]
+name = "doc-loop-steps"
+mode = "unsteady"
+[mesh]
+body = "naca"
+[flow]
+physics = "rans_sa"
+mach = 0.2
+reynolds = 1e5
+[bc.wall]
+type = "wall"
+[bc.channel_fore]
+type = "wall"
+[bc.channel_aft]
+type = "wall"
+[bc.farfield]
+type = "farfield"
+[time]
+scheme = "bdf2"
+[motion]
+type = "blended_plunge"
+centre = [0.1, 0.02]
+direction = [0.0, 1.0]
+[control]
+type = "pi"
+kp = -1.0
+[setpoint]
+kind = "steps"
+reference = "absolute"
+times = [0.0, 10.0]
+values = [17.2, 17.19]
+)",
+    // Open-loop input schedule (plant characterisation): no [setpoint].
+    R"([case]
+name = "doc-loop-schedule"
+mode = "unsteady"
+[mesh]
+body = "naca"
+[flow]
+physics = "rans_sa"
+mach = 0.2
+reynolds = 1e5
+[bc.wall]
+type = "wall"
+[bc.channel_fore]
+type = "wall"
+[bc.channel_aft]
+type = "wall"
+[bc.farfield]
+type = "farfield"
+[time]
+scheme = "bdf2"
+[motion]
+type = "blended_plunge"
+centre = [0.1, 0.02]
+direction = [0.0, 1.0]
+[control]
+type = "schedule"
+u_min = 0.0
+u_max = 0.5
+schedule = [[0.6, 0.25]]
 )",
     // Body-fitted mesh with the bleed channel.
     R"([case]

@@ -69,8 +69,11 @@ std::vector<std::string> split_csv(const std::string& line) {
 
 HistoryWriter::HistoryWriter(const std::filesystem::path& file, const OutputRegistry& reg,
                              std::optional<double> restart_time)
+    : HistoryWriter(file, header_line(reg), "Cur_Time", restart_time) {}
+
+HistoryWriter::HistoryWriter(const std::filesystem::path& file, const std::string& header,
+                             const std::string& time_column, std::optional<double> restart_time)
     : m_file(file) {
-  const std::string header = header_line(reg);
   if (restart_time && std::filesystem::exists(file)) {
     // Keep the rows up to the restart time, rewrite atomically, then append.
     std::ifstream in(file);
@@ -82,7 +85,7 @@ HistoryWriter::HistoryWriter(const std::filesystem::path& file, const OutputRegi
     const auto names = split_csv(first);
     int tcol = -1;
     for (std::size_t i = 0; i < names.size(); ++i)
-      if (names[i] == "Cur_Time") tcol = static_cast<int>(i);
+      if (names[i] == time_column) tcol = static_cast<int>(i);
     std::vector<std::string> keep;
     while (std::getline(in, line)) {
       if (line.empty()) continue;
@@ -125,10 +128,14 @@ void HistoryWriter::write_row(const OutputRegistry& reg) {
     if (i) s += ',';
     s += fmt::format("{:.17g}", reg.values()[i]);
   }
-  s += '\n';
+  write_line(s);
+}
+
+void HistoryWriter::write_line(std::string line) {
+  line += '\n';
   // One write call per row, then flush: a killed process leaves whole rows (or a torn last
   // row, which the restart reader drops).
-  if (std::fputs(s.c_str(), m_fp) < 0 || std::fflush(m_fp) != 0)
+  if (std::fputs(line.c_str(), m_fp) < 0 || std::fflush(m_fp) != 0)
     throw std::runtime_error(m_file.string() + ": write failed: " + std::strerror(errno));
 }
 

@@ -49,12 +49,18 @@ class HistoryWriter {
   /// file when it cannot be written, or when an existing file's header differs.
   HistoryWriter(const std::filesystem::path& file, const OutputRegistry& reg,
                 std::optional<double> restart_time = std::nullopt);
+  /// A CSV with a given header line whose rows are formatted by the caller (write_line);
+  /// `time_column` names the column compared with the restart time (e.g. control.csv's "t").
+  HistoryWriter(const std::filesystem::path& file, const std::string& header,
+                const std::string& time_column, std::optional<double> restart_time);
   ~HistoryWriter();
   HistoryWriter(const HistoryWriter&) = delete;
   HistoryWriter& operator=(const HistoryWriter&) = delete;
 
   /// Append the registry's current values as one row (full precision) and flush.
   void write_row(const OutputRegistry& reg);
+  /// Append one preformatted row (without the newline) and flush.
+  void write_line(std::string line);
 
  private:
   std::filesystem::path m_file;

@@ -130,7 +130,8 @@ void declare_steady_outputs(OutputRegistry& reg, int n_var,
 
 void declare_unsteady_outputs(OutputRegistry& reg, int n_var,
                               const std::vector<std::string>& wall_tags,
-                              const std::vector<std::string>& probe_names, bool channel) {
+                              const std::vector<std::string>& probe_names, bool channel,
+                              bool actuator, bool controller) {
   reg.add("Time_Iter", "time", "Physical time step index n (row n holds the state at t_n)");
   reg.add("Cur_Time", "time", "Physical time t_n (chord / freestream speed)");
   for (const auto& n : flow::residual_names(n_var))
@@ -155,6 +156,20 @@ void declare_unsteady_outputs(OutputRegistry& reg, int n_var,
             "Lift coefficient of the nose piece (fore of the channel)");
     reg.add("CL[aft_piece]", "channel", "Lift coefficient of the main body (aft of the channel)");
   }
+  if (actuator) {
+    reg.add("u", "ale", "Channel input u at t_n (0 = fully open; width = w0 (1 - u))");
+    reg.add("Plunge_h", "ale", "Plunge amplitude h(u) of the blended-plunge motion (chords)");
+    reg.add("Channel_Width", "ale",
+            "Width of the deformed channel at the constriction (minimum wall distance, chords)");
+  }
+  if (controller) {
+    reg.add("r", "control",
+            "Setpoint of the sensor at t_n (NaN while undefined: reference = initial before "
+            "start_time)");
+    reg.add("Samples", "control", "Controller samples taken up to and including t_n");
+  }
+  reg.add("Min_Cell_Area", "ale", "Smallest cell area of the mesh at t_n");
+  reg.add("Max_Cell_Area", "ale", "Largest cell area of the mesh at t_n");
   reg.add("Time(sec)", "time", "Wall-clock time since the start of the run (s)");
 }
 
@@ -167,14 +182,35 @@ int cmd_list_outputs() {
     if (std::string(mode) == "steady")
       declare_steady_outputs(reg, 5, walls);
     else
-      declare_unsteady_outputs(reg, 5, walls, {"sensor"}, true);
+      declare_unsteady_outputs(reg, 5, walls, {"sensor"}, true, true, true);
     std::cout << "# history.csv columns, mode = \"" << mode
               << "\" (RANS-SA, walls: wall, channel_fore, channel_aft"
-              << (std::string(mode) == "unsteady" ? "; the default probe \"sensor\"" : "") << ")\n";
+              << (std::string(mode) == "unsteady"
+                      ? "; the default probe \"sensor\"; a [control] case with its actuator"
+                      : "")
+              << ")\n";
     for (const auto& c : reg.columns())
       std::cout << fmt::format("{:<26} {:<10} {}\n", c.header, c.group, c.description);
     std::cout << "\n";
   }
+  std::cout << "# control.csv columns ([control] cases; also written by `bleedfoil control`), one "
+               "row per controller sample\n";
+  const std::pair<const char*, const char*> control_columns[] = {
+      {"k", "sample index (sample k is taken at t_k = k control.sample_period)"},
+      {"t", "sample time t_k"},
+      {"r",
+       "setpoint r(t_k) (nan before it is defined: reference = \"initial\" before start_time)"},
+      {"y", "sensor value y_k (the first probe's pressure, from the state at t_k)"},
+      {"e", "r - y"},
+      {"u", "channel input u_k at t_k (the ramp then goes to the command returned at this sample)"},
+      {"lambda", "RLS forgetting factor of this update (1 for pi and schedule)"},
+      {"theta_1..theta_N", "identified coefficients [F_1..F_n G_0..G_n] (pcac, pcaci only)"},
+      {"qp_status",
+       "optimal | infeasible | max_iterations | ... | inactive (before start_time) | "
+       "held | pi | schedule"},
+      {"qp_iterations", "active-set iterations of the QP"}};
+  for (const auto& [name, what] : control_columns)
+    std::cout << fmt::format("{:<26} {:<10} {}\n", name, "control", what);
   return 0;
 }
 

@@ -42,12 +42,13 @@ void declare_force_outputs(OutputRegistry& reg, const std::vector<std::string>& 
 /// The history columns of the steady and unsteady modes (also printed by `list-outputs`).
 void declare_steady_outputs(OutputRegistry& reg, int n_var,
                             const std::vector<std::string>& wall_tags);
-/// Unsteady columns: probes (one "p[name]" column per probe) and, with a bleed channel, the
-/// channel columns.
+/// Unsteady columns: probes (one "p[name]" column per probe), with a bleed channel the channel
+/// columns, with the blended-plunge actuator its input and width, with a controller the setpoint.
 void declare_unsteady_outputs(OutputRegistry& reg, int n_var,
                               const std::vector<std::string>& wall_tags,
                               const std::vector<std::string>& probe_names = {},
-                              bool channel = false);
+                              bool channel = false, bool actuator = false,
+                              bool controller = false);
 void set_force_outputs(OutputRegistry& reg, const flow::Forces& f);
 
 /// Unsteady mode (BDF time stepping), see run_unsteady.cpp.

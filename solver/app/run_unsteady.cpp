@@ -14,8 +14,10 @@
 #include <sstream>
 
 #include "ale/actuator.hpp"
-#include "mesh/gmsh_io.hpp"
+#include "control/plant.hpp"
+#include "solver/app/closed_loop.hpp"
 #include "solver/app/run.hpp"
+#include "solver/io/atomic_file.hpp"
 #include "solver/io/checkpoint.hpp"
 #include "solver/numerics/channel_diagnostics.hpp"
 #include "solver/numerics/probe.hpp"
@@ -96,36 +98,105 @@ int check_plunge(Case& c, RunContext& ctx) {
   return 0;
 }
 
-/// Stage reached by closed-loop cases (the loop is not built yet): mesh, motion check, stop.
-int stop_after_meshing(Case& c, RunContext& ctx, const std::filesystem::path& out) {
-  mesh::Mesh2D& m = ctx.built.mesh;
-  io::write_mesh(out, m);
-  mesh::write_gmsh(m, out / "mesh.msh");
-  std::cout << fmt::format("mesh: {} cells, {} nodes; wrote {}/mesh.h5, mesh.xmf, mesh.msh\n",
-                           m.n_cells(), m.n_nodes(), out.string());
-  if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
-  std::cout << "bleedfoil run: the moving-mesh closed loop (ALE stepping with the actuator and the "
-               "controller) is not "
-               "wired into the runner yet; stopped after meshing and the motion check.\n";
-  return 0;
+/// The developed flow a case starts from ([initial]): the final checkpoint of the case
+/// `initial.from_case`, produced here first (in its own run directory, a sibling of `out`) when
+/// it is missing or incomplete. Returns the checkpoint and its file name.
+std::pair<io::Checkpoint, std::string> initial_state(const Case& c,
+                                                     const std::filesystem::path& out,
+                                                     io::CheckpointExpectations ex) {
+  const InitialConfig& in = c.initial;
+  Case prod = load_case(in.from_case.string(), {});
+  auto refuse = [&](const std::string& why) {
+    throw core::ConfigError(in.where, "initial.from_case",
+                            fmt::format("{}: {}", in.from_case.string(), why),
+                            "an unsteady case without [control] on the same mesh, flow, numerics "
+                            "and boundary conditions");
+  };
+  if (prod.info.mode != "unsteady") refuse("is not an unsteady case");
+  if (prod.controller) refuse("has a [control] section (its mesh moves)");
+  if (!prod.initial.from_case.empty()) refuse("has an [initial] section of its own");
+  for (const char* sec : {"mesh", "flow", "numerics", "bc"})
+    if (io::config_sections_hash(c.config.resolved(), {sec}) !=
+        io::config_sections_hash(prod.config.resolved(), {sec}))
+      refuse(fmt::format("its [{}] section differs from this case's", sec));
+  const std::filesystem::path file =
+      in.checkpoint.empty() ? out.parent_path() / prod.info.name / "checkpoint.h5" : in.checkpoint;
+  const long n_prod = std::lround(prod.time.t_end / prod.time.dt);
+  ex.case_hash = io::config_sections_hash(prod.config.resolved(), io::case_hash_sections);
+  bool exists = std::filesystem::exists(file);
+  if (exists) {
+    const io::Checkpoint ck = io::read_checkpoint(file.string(), ex);
+    if (ck.step >= n_prod) return {ck, file.string()};
+  }
+  if (file.filename() != "checkpoint.h5")
+    refuse(fmt::format("its checkpoint {} is {}; produce it with: bleedfoil run {} --out {}",
+                       file.string(), exists ? "incomplete" : "missing", in.from_case.string(),
+                       file.parent_path().string()));
+  const std::filesystem::path dir = file.parent_path();
+  std::cout << fmt::format("initial state: {} {}; running {} into {} first\n", file.string(),
+                           exists ? "is incomplete" : "does not exist", in.from_case.string(),
+                           dir.string());
+  std::filesystem::create_directories(dir);
+  std::ostringstream resolved;
+  resolved << "# resolved configuration of " << in.from_case.string() << " (bleedfoil "
+           << bleedfoil_version() << ")\n"
+           << toml::toml_formatter{prod.config.resolved()} << "\n";
+  io::write_text_atomic(dir / "case.toml", resolved.str());
+  const int rc = run_unsteady(prod, dir, exists ? file.string() : std::string());
+  if (rc != 0)
+    throw std::runtime_error(fmt::format("initial state: the run of {} failed (exit code {})",
+                                         in.from_case.string(), rc));
+  io::Checkpoint ck = io::read_checkpoint(file.string(), ex);
+  if (ck.step < n_prod)
+    throw std::runtime_error(
+        fmt::format("initial state: {} stopped at step {} of {}", file.string(), ck.step, n_prod));
+  std::cout << fmt::format("initial state: {} done; back to {}\n", in.from_case.string(),
+                           c.info.name);
+  return {ck, file.string()};
 }
 
 }  // namespace
 
 int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& restart) {
   RunContext ctx(c, out);
-  if (c.controller) {
-    if (!restart.empty())
-      throw std::runtime_error("--restart: the closed loop is not in the runner yet (issue 6)");
-    return stop_after_meshing(c, ctx, out);
-  }
-  // Without a controller the plunge input stays u = 0 (fully open): the mesh does not move, but
-  // the motion is still checked so that a case refused here is refused before a long run.
-  if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
-  if (c.motion.type == "blended_plunge")
-    std::cout << "motion: no [control]: the channel stays fully open (u = 0), the mesh is fixed\n";
   flow::FiniteVolume& fv = *ctx.fv;
   const auto names = flow::residual_names(fv.n_var());
+  if (c.controller && c.motion.type != "blended_plunge")
+    c.config.root().fail("control",
+                         "the controller drives the bleed channel: it needs motion.type = "
+                         "\"blended_plunge\", not \"" +
+                             c.motion.type + "\"",
+                         "motion.type = \"blended_plunge\" with [control]");
+  // The motion is checked over the whole input range before anything runs.
+  if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
+  const std::vector<mesh::Vec2> x_ref = ctx.built.mesh.nodes;
+
+  // The actuator (blended plunge) and the closed loop.
+  std::unique_ptr<ale::BlendedPlunge> plunge;
+  std::unique_ptr<ale::ChannelActuator> actuator;
+  std::unique_ptr<ClosedLoop> loop;
+  if (c.motion.type == "blended_plunge") {
+    plunge = std::make_unique<ale::BlendedPlunge>(plunge_spec(c.motion, ctx.built), x_ref);
+    actuator = std::make_unique<ale::ChannelActuator>(ctx.built.mesh, *plunge, c.motion.fore_tag,
+                                                      c.motion.aft_tag);
+  }
+  if (c.controller) {
+    loop = std::make_unique<ClosedLoop>(*c.controller, c.setpoint.value_or(SetpointConfig{}),
+                                        c.time.dt, c.config.root().pos("control"));
+  } else if (plunge) {
+    std::cout << "motion: no [control]: the channel stays fully open (u = 0), the mesh is fixed\n";
+  }
+  // Channel input -> plunge amplitude (bisection on the exact width; the last value is kept).
+  double last_u = 0.0, last_h = 0.0;
+  bool have_h = false;
+  auto amplitude = [&](double u) {
+    if (!have_h || u != last_u) {
+      last_h = actuator->amplitude(u);
+      last_u = u;
+      have_h = true;
+    }
+    return last_h;
+  };
 
   // Without configured probes the default sensor needs an airfoil body; other meshes (imported
   // boxes, the cylinder) then run without probes.
@@ -133,9 +204,13 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   flow::ProbeSet probes = !c.probes.probes.empty() || airfoil
                               ? flow::make_probe_set(ctx.built, c.probes)
                               : flow::ProbeSet(fv.mesh(), {}, c.probes.follow_mesh);
-  std::vector<std::string> probe_names;
+  if (loop && probes.size() == 0)
+    c.config.root().fail("probes", "the controller needs a sensor: no probe is defined",
+                         "probes.x and probes.y (the first probe is the sensor)");
+  std::vector<std::string> probe_names, probe_keys;
   for (int i = 0; i < probes.size(); ++i) {
     probe_names.push_back(probes.spec(i).name);
+    probe_keys.push_back("p[" + probes.spec(i).name + "]");
     std::cout << fmt::format("probe {}: ({:.6f}, {:.6f}) in cell {}\n", probes.spec(i).name,
                              probes.position(i).x(), probes.position(i).y(), probes.cell(i));
   }
@@ -144,7 +219,8 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     channel = std::make_unique<flow::ChannelDiagnostics>(fv.mesh(), *ctx.built.channel, c.forces);
 
   OutputRegistry reg;
-  declare_unsteady_outputs(reg, fv.n_var(), ctx.wall_tags, probe_names, channel != nullptr);
+  declare_unsteady_outputs(reg, fv.n_var(), ctx.wall_tags, probe_names, channel != nullptr,
+                           plunge != nullptr, loop != nullptr);
 
   // Identity of the run for checkpoints: the reference (undeformed) mesh and the case sections.
   const std::uint64_t mesh_hash = ctx.built.mesh.hash();
@@ -152,15 +228,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       io::config_sections_hash(c.config.resolved(), io::case_hash_sections);
   std::ostringstream config_text;
   config_text << toml::toml_formatter{c.config.resolved()};
-
-  flow::BdfIntegrator integ(fv, ctx.built.mesh, c.time, ctx.wall_tags);
-  flow::MotionFunction motion;
-  const std::vector<mesh::Vec2> x_ref = ctx.built.mesh.nodes;
-  if (c.motion.type == "analytic_wave")
-    motion = [&](double t, std::vector<mesh::Vec2>& x) { c.motion.wave.positions(t, x_ref, x); };
-  integ.initialize(0.0, fv.freestream_field());
-  std::optional<double> restart_time;
-  if (!restart.empty()) {
+  auto expectations = [&](std::uint64_t hash) {
     const mesh::Mesh2D& m = ctx.built.mesh;
     io::CheckpointExpectations ex;
     ex.n_cells = m.n_cells();
@@ -168,22 +236,76 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     ex.n_faces = m.n_faces();
     ex.n_var = fv.n_var();
     ex.mesh_hash = mesh_hash;
-    ex.case_hash = case_hash;
-    io::Checkpoint ck = io::read_checkpoint(restart, ex);
-    if (ck.has_controller)
-      throw io::CheckpointError(restart + ": holds a controller state, this case has no [control]");
+    ex.case_hash = hash;
+    return ex;
+  };
+  auto check_admissible = [&](const io::Checkpoint& ck, const std::string& file) {
     int bad = -1;
     if (!fv.admissible(ck.levels.U, &bad) ||
         (ck.levels.has_previous && !fv.admissible(ck.levels.U_previous, &bad)))
-      throw io::CheckpointError(restart +
-                                ": dataset /levels/U: non-positive density or pressure "
-                                "in cell " +
+      throw io::CheckpointError(file +
+                                ": dataset /levels/U: non-positive density or pressure in cell " +
                                 std::to_string(bad));
+  };
+
+  flow::BdfIntegrator integ(fv, ctx.built.mesh, c.time, ctx.wall_tags);
+  flow::MotionFunction motion;
+  if (c.motion.type == "analytic_wave")
+    motion = [&](double t, std::vector<mesh::Vec2>& x) { c.motion.wave.positions(t, x_ref, x); };
+  else if (loop)
+    motion = [&](double t, std::vector<mesh::Vec2>& x) {
+      plunge->positions(amplitude(loop->input_at(t)), x);
+    };
+  integ.initialize(0.0, fv.freestream_field());
+  std::optional<double> restart_time;
+  if (!restart.empty()) {
+    io::Checkpoint ck = io::read_checkpoint(restart, expectations(case_hash));
+    if (ck.has_controller && !loop)
+      throw io::CheckpointError(restart + ": holds a controller state, this case has no [control]");
+    check_admissible(ck, restart);
+    if (loop) loop->restore(ck, restart);
     integ.restore(ck.levels);
     restart_time = ck.time;
     std::cout << fmt::format("restart: {} at step {}, t = {}\n", restart, ck.step, ck.time);
+  } else if (!c.initial.from_case.empty()) {
+    const auto [ck, file] = initial_state(c, out, expectations(0));
+    check_admissible(ck, file);
+    flow::BdfLevels lv = ck.levels;
+    // The developed flow, on the mesh at the initial input: times count from 0 in this run.
+    const double h0 = plunge ? amplitude(loop ? loop->input_at(0.0) : 0.0) : 0.0;
+    std::vector<mesh::Vec2> x0 = x_ref;
+    if (plunge) plunge->positions(h0, x0);
+    double dx = 0.0;
+    for (std::size_t i = 0; i < x0.size(); ++i)
+      dx = std::max(dx, (lv.x[i] - x0[i]).norm() +
+                            (lv.has_previous ? (lv.x_previous[i] - x0[i]).norm() : 0.0));
+    if (dx > 1e-12)
+      throw io::CheckpointError(fmt::format(
+          "{}: its mesh is deformed (nodes up to {:.3g} chords off this case's initial mesh); "
+          "the initial flow must come from a run with a fixed channel",
+          file, dx));
+    lv.time = 0.0;
+    lv.step = 0;
+    integ.restore(lv);
+    std::cout << fmt::format("initial state: {} (its t = {}), restarted at t = 0\n", file, ck.time);
   }
   HistoryWriter hist(out / "history.csv", reg, restart_time);
+  std::unique_ptr<HistoryWriter> control_csv;
+  if (loop)
+    control_csv = std::make_unique<HistoryWriter>(
+        out / "control.csv", control::loop_csv_header(*c.controller), "t", restart_time);
+  // Probes follow the plunge (ProbeSet::move) whenever the mesh has moved.
+  auto move_probes = [&](double t) {
+    if (!loop) return;
+    const double h = amplitude(loop->input_at(t));
+    const ale::PlungeSpec& sp = plunge->spec();
+    probes.move([&](mesh::Vec2 X0) {
+      return mesh::Vec2(X0 + h * ale::cubic_blend((X0 - sp.centre).norm(), sp.r_in, sp.r_out) *
+                                 sp.direction);
+    });
+  };
+  move_probes(integ.time());
+
   auto write_checkpoint = [&] {
     io::Checkpoint ck;
     ck.code_version = bleedfoil_version();
@@ -193,6 +315,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     ck.step = integ.step_index();
     ck.time = integ.time();
     ck.levels = integ.levels();
+    if (loop) loop->save(ck);
     io::write_checkpoint(out / "checkpoint.h5", ck);
     // A restarted run starts without a factorization: drop ours too, so that both repeat the
     // same refactorization policy from here (bit-identical continuation).
@@ -228,11 +351,30 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   const long n_steps = std::lround(c.time.t_end / c.time.dt);
   const bool tty = isatty(STDOUT_FILENO);
   const auto t0 = std::chrono::steady_clock::now();
-  std::cout << fmt::format("bleedfoil run: {} (unsteady {}, dt {}, {} steps, {} cells)\n",
-                           c.info.name, c.time.scheme, c.time.dt, n_steps, fv.n_cells());
-  auto record = [&](long n, const flow::BdfStepReport* rep) {
+  std::cout << fmt::format(
+      "bleedfoil run: {} (unsteady {}, dt {}, {} steps, {} cells{})\n", c.info.name, c.time.scheme,
+      c.time.dt, n_steps, fv.n_cells(),
+      loop ? fmt::format(", controller {} every {} from t = {}",
+                         c.config.resolved()["control"]["type"].value_or(std::string("?")),
+                         c.controller->sample_period, c.controller->start_time)
+           : std::string());
+  // Row n: the state at t_n. A controller sample due at t_n is taken first (the sensor is read
+  // from this state and the new command starts its ramp here), then the history row is written.
+  auto observe = [&](long n, const flow::BdfStepReport* rep) {
+    const double t = integ.time();
+    const std::vector<double> p = probes.sample(fv, integ.state(), flow::ProbeQuantity::pressure);
+    if (loop && loop->sample_due(n)) {
+      const double y = p[0];
+      const double u_k = loop->u_next();  // the channel input at t_k (end of the last ramp)
+      loop->sample(t, y);
+      const control::Diagnostics& d = loop->controller().diagnostics();
+      const double r = loop->setpoint_at(t);
+      control_csv->write_line(
+          control::loop_csv_row({loop->samples() - 1, t, r, y, r - y, u_k, d.lambda, d.theta,
+                                 d.qp_status, d.qp_iterations}));
+    }
     reg.set("Time_Iter", static_cast<double>(n));
-    reg.set("Cur_Time", integ.time());
+    reg.set("Cur_Time", t);
     for (std::size_t k = 0; k < names.size(); ++k)
       reg.set(names[k], rep && k < rep->rms.size() ? rep->rms[k] : 0.0);
     reg.set("Newton_Iterations", rep ? rep->newton_iterations : 0);
@@ -240,8 +382,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     reg.set("Factorizations", rep ? rep->factorizations : 0);
     reg.set("Substeps", rep ? rep->substeps : 0);
     set_force_outputs(reg, ctx.forces(integ.state()));
-    const std::vector<double> p = probes.sample(fv, integ.state(), flow::ProbeQuantity::pressure);
-    for (int i = 0; i < probes.size(); ++i) reg.set("p[" + probe_names[i] + "]", p[i]);
+    for (int i = 0; i < probes.size(); ++i) reg.set(probe_keys[i], p[i]);
     if (channel) {
       const flow::ChannelFlow ch = channel->evaluate(fv, integ.state());
       reg.set("Bleed_Mdot", ch.mdot);
@@ -253,36 +394,54 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       reg.set("CL[fore_piece]", ch.fore_piece.cl);
       reg.set("CL[aft_piece]", ch.aft_piece.cl);
     }
+    double u = 0.0;
+    if (plunge) {
+      u = loop ? loop->input_at(t) : 0.0;
+      const double h = amplitude(u);
+      reg.set("u", u);
+      reg.set("Plunge_h", h);
+      reg.set("Channel_Width", actuator->width(h));
+    }
+    if (loop) {
+      reg.set("r", loop->setpoint_at(t));
+      reg.set("Samples", static_cast<double>(loop->samples()));
+    }
+    const auto& area = ctx.built.mesh.cell_area;
+    reg.set("Min_Cell_Area", *std::min_element(area.begin(), area.end()));
+    reg.set("Max_Cell_Area", *std::max_element(area.begin(), area.end()));
     const double wall =
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     reg.set("Time(sec)", wall);
     hist.write_row(reg);
     if (tty || n % c.output.screen_every == 0 || n == n_steps) {
-      const double eta = n > 0 ? wall / n * (n_steps - n) : 0.0;
-      std::cout
-          << fmt::format(
-                 "{}step {:6d}/{}  t {:8.3f}  y {:9.5f}  CL {:9.5f}  CD {:9.5f}  newton {:2.0f}  "
-                 "lin {:4.0f}  {:7.1f} s  ETA {:7.1f} s{}",
-                 tty ? "\r" : "", n, n_steps, integ.time(),
-                 probe_names.empty() ? std::nan("") : reg.get("p[" + probe_names[0] + "]"),
-                 reg.get("CL"), reg.get("CD"), reg.get("Newton_Iterations"),
-                 reg.get("Linear_Solver_Iterations"), wall, eta, tty ? "" : "\n")
-          << std::flush;
+      const long first = restart_time ? std::lround(*restart_time / c.time.dt) : 0;
+      const double eta = n > first ? wall / static_cast<double>(n - first) * (n_steps - n) : 0.0;
+      std::cout << fmt::format(
+                       "{}step {:6d}/{}  t {:8.3f}  y {:9.5f}{}  CL {:8.5f}  CD {:8.5f}  newton "
+                       "{:2.0f}  lin {:4.0f}  {:7.1f} s  ETA {:7.1f} s{}",
+                       tty ? "\r" : "", n, n_steps, t, probes.size() ? p[0] : std::nan(""),
+                       loop ? fmt::format("  r {:9.5f}  u {:6.4f}", reg.get("r"), u)
+                            : std::string(),
+                       reg.get("CL"), reg.get("CD"), reg.get("Newton_Iterations"),
+                       reg.get("Linear_Solver_Iterations"), wall, eta, tty ? "" : "\n")
+                << std::flush;
     }
   };
   if (!restart_time) {
-    record(0, nullptr);
-    write_fields(0);
+    observe(integ.step_index(), nullptr);
+    write_fields(integ.step_index());
   }
   const StopSignals stop_signals;
   for (long n = integ.step_index() + 1; n <= n_steps; ++n) {
     flow::BdfStepReport rep;
     try {
       rep = integ.step(c.time.dt, motion);
+      move_probes(integ.time());
     } catch (const flow::BdfStepError& e) {
       if (tty) std::cout << "\n";
       std::cerr << "error: " << e.what() << "\n";
       try {
+        move_probes(integ.time());
         write_fields(integ.step_index());  // the last good state (unless already written)
         write_checkpoint();
         std::cerr << fmt::format(
@@ -293,7 +452,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       }
       return 3;
     }
-    record(n, &rep);
+    observe(n, &rep);
     if (c.output.fields_every > 0 && n % c.output.fields_every == 0) write_fields(n);
     if (n % c.output.checkpoint_every == 0 && n != n_steps) write_checkpoint();
     if (g_stop_signal != 0 && n != n_steps) {

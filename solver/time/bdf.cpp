@@ -89,6 +89,7 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
   const std::vector<double>& a_new = m_mesh.cell_area;
   m_term.diag.resize(nc * nv);
   m_term.rhs.resize(nc * nv);
+  m_term.scale = k.a / dt;
   for (int i = 0; i < nc; ++i) {
     const double ci = k.a * a_new[i] / dt;
     const double bn = k.b * m_area_now[i] / dt;

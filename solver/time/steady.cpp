@@ -312,7 +312,10 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
 
   if (!m_opt.reuse_across_steps) m_hist = RefactorHistory{};
   RefactorHistory& hist = m_hist;
-  const double time_scale = time && time->diag.size() > 0 ? time->diag.sum() : 0.0;
+  const double time_scale = !time                   ? 0.0
+                            : time->scale != 0.0    ? time->scale
+                            : time->diag.size() > 0 ? time->diag.sum()
+                                                    : 0.0;
   double penalty = 1.0;
   int consecutive_failures = 0;
   const double sqrt_eps = std::sqrt(std::numeric_limits<double>::epsilon());

@@ -141,6 +141,10 @@ class SteadySolverError : public std::runtime_error {
 struct TimeTerm {
   Eigen::VectorXd diag;  ///< c, units of area / time
   Eigen::VectorXd rhs;   ///< g, units of R
+  /// Scale of the time term that decides refactorization (a / dt of the BDF formula; 0: the
+  /// sum of diag). A moving mesh changes diag every step through the cell areas, which does not
+  /// call for a new factorization; a change of dt or of the BDF order does.
+  double scale = 0.0;
 };
 
 /// History of the preconditioner factorizations, input of refactor_due().
