@@ -20,6 +20,7 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.max_iterations = 30;
   d.gmres_restart = 60;
   d.gmres_max_iterations = 120;
+  d.line_search = 4;
   return d;
 }
 
@@ -64,6 +65,10 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
   o.residual_floor =
       s.number("residual_floor", d.residual_floor, Range::non_negative(),
                "absolute floor on rms[Rho] (units of the residual: mass per time); 0 disables");
+  o.line_search = static_cast<int>(
+      s.integer("line_search", d.line_search, Range::closed(0, 30),
+                "when an update increases the density residual, halve it up to this many times "
+                "and keep the first trial that decreases it (0 = off)"));
   o.linear_solver = s.choice("linear_solver", linalg::linear_solver_names(), d.linear_solver,
                              "factorization of the preconditioner (A/dt + J1)");
   o.gmres_restart = static_cast<int>(s.integer("gmres_restart", d.gmres_restart,
@@ -411,7 +416,32 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
       } else {
         rms_per_equation(m_ftrial, trial_rms);
         trial_norm = trial_rms[0];
-        if (!(trial_norm <= m_opt.residual_growth_limit * norm)) {
+        // Backtracking: halve the update while it increases the residual; keep the best
+        // admissible trial.
+        double a2 = alpha;
+        bool last_is_best = true;
+        for (int ls = 0; ls < m_opt.line_search && !(trial_norm < norm); ++ls) {
+          a2 *= 0.5;
+          m_trial2 = U + a2 * m_dU;
+          if (!all_finite(m_trial2) || !m_sys.admissible(m_trial2, &bad_cell)) break;
+          std::string w2;
+          if (!evaluate(m_trial2, time, m_ftrial2, m_rp2, &w2)) break;
+          std::vector<double> rms2;
+          rms_per_equation(m_ftrial2, rms2);
+          last_is_best = rms2[0] < trial_norm;
+          if (last_is_best) {
+            alpha = a2;
+            std::swap(m_trial, m_trial2);
+            std::swap(m_ftrial, m_ftrial2);
+            std::swap(m_rp, m_rp2);
+            trial_rms = rms2;
+            trial_norm = rms2[0];
+          }
+        }
+        // The system keeps per-evaluation state: evaluate the kept trial again if another one
+        // was evaluated after it.
+        if (!last_is_best && !evaluate(m_trial, time, m_ftrial, m_rp, &where)) failure = where;
+        if (failure.empty() && !(trial_norm <= m_opt.residual_growth_limit * norm)) {
           std::ostringstream os;
           os << "the density residual grew from " << norm << " to " << trial_norm
              << " (residual_growth_limit " << m_opt.residual_growth_limit << ")";

@@ -96,8 +96,12 @@ struct SteadyOptions {
   int max_retries = 10;                ///< consecutive failed steps before giving up
   double min_relaxation = 1.0 / 64.0;  ///< smallest under-relaxation alpha of the positivity search
   double residual_growth_limit = 1e3;  ///< reject a step when ||F_rho|| grows by more than this
-  int max_iterations = 500;            ///< pseudo-time steps (accepted ones)
-  double orders = 10.0;                ///< required drop of ||F_rho||_2 in orders of magnitude
+  /// Backtracking on the residual: when the update (after the positivity search) increases
+  /// ||F_rho||, halve it up to this many times and take the first trial that decreases it (or
+  /// the smallest of the trials). 0 = off (the steady default: pseudo-time steps may grow it).
+  int line_search = 0;
+  int max_iterations = 500;  ///< pseudo-time steps (accepted ones)
+  double orders = 10.0;      ///< required drop of ||F_rho||_2 in orders of magnitude
   /// Reference of the stop rule and of relative_drop: "max" (running maximum of ||F_rho||) or
   /// "first" (the initial residual). SER always uses the running maximum.
   std::string residual_reference = "max";
@@ -250,6 +254,7 @@ class NewtonKrylovSolver {
   RefactorHistory m_hist;
   int m_residual_evals = 0;
   Eigen::VectorXd m_r, m_rp, m_up, m_diag, m_dU, m_rhs, m_trial, m_ftrial, m_scale, m_v;
+  Eigen::VectorXd m_trial2, m_ftrial2, m_rp2;  // backtracking line search
   std::vector<double> m_lambda;
 };
 

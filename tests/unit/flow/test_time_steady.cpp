@@ -675,3 +675,55 @@ TEST(TimeSteadyConfig, ResidualReferenceIsAChoice) {
   EXPECT_NE(msg.find("steady.residual_reference"), std::string::npos) << msg;
   EXPECT_NE(msg.find("first"), std::string::npos) << msg;
 }
+
+namespace {
+
+/// R(u) = atan(u - 1) per cell (no coupling): Newton's method from |u - 1| > 1.39 overshoots
+/// and diverges, with |R| growing each step; a backtracking line search on |R| converges.
+class AtanSystem : public flow::DiscreteSystem {
+ public:
+  int n_cells() const override { return 1; }
+  int n_var() const override { return 1; }
+  void residual(const Eigen::VectorXd& U, Eigen::VectorXd& R) override {
+    R.resize(1);
+    R[0] = std::atan(U[0] - 1.0);
+  }
+  linalg::BlockSparseMatrix pattern() const override {
+    return linalg::BlockSparseMatrix::from_edges(1, 1, {});
+  }
+  void jacobian(const Eigen::VectorXd& U, linalg::BlockSparseMatrix& J) override {
+    J.zero();
+    const double d = 1.0 / (1.0 + (U[0] - 1.0) * (U[0] - 1.0));
+    J.add_block(0, 0, &d);
+  }
+  const std::vector<double>& cell_area() const override { return m_area; }
+  void spectral_radius(const Eigen::VectorXd&, std::vector<double>& lambda) override {
+    lambda.assign(1, 1.0);
+  }
+  bool admissible(const Eigen::VectorXd& U, int*) const override { return std::isfinite(U[0]); }
+
+ private:
+  std::vector<double> m_area{1.0};
+};
+
+}  // namespace
+
+TEST(TimeSteady, LineSearchRescuesAnOvershootingNewtonStep) {
+  AtanSystem s;
+  flow::TimeTerm tt;  // a negligible time term: Newton's method on atan
+  tt.diag = Eigen::VectorXd::Constant(1, 1e-12);
+  tt.rhs = Eigen::VectorXd::Zero(1);
+  flow::SteadyOptions o = flow::SteadyOptions::unsteady_defaults();
+  o.orders = 8;
+  EXPECT_EQ(o.line_search, 4);  // the unsteady default
+  Eigen::VectorXd U = Eigen::VectorXd::Constant(1, 4.0);
+  const auto with = flow::NewtonKrylovSolver(s, o).solve(U, &tt);
+  EXPECT_TRUE(with.converged);
+  EXPECT_NEAR(U[0], 1.0, 1e-7);
+  o.line_search = 0;  // the steady default: plain Newton diverges (|u - 1| grows every step)
+  U = Eigen::VectorXd::Constant(1, 4.0);
+  const auto without = flow::NewtonKrylovSolver(s, o).solve(U, &tt);
+  EXPECT_FALSE(without.converged);
+  EXPECT_GT(std::abs(U[0] - 1.0), 3.0);
+  EXPECT_EQ(flow::SteadyOptions{}.line_search, 0);
+}
