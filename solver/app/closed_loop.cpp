@@ -111,8 +111,8 @@ control::ControllerConfig ramped(control::ControllerConfig c) {
 
 }  // namespace
 
-ClosedLoop::ClosedLoop(const control::ControllerConfig& cfg, SetpointConfig setpoint, double dt,
-                       const core::SourcePos& where)
+ClosedLoop::ClosedLoop(const control::ControllerConfig& cfg, std::optional<SetpointConfig> setpoint,
+                       double dt, const core::SourcePos& where)
     : m_cfg(cfg),
       m_sp(std::move(setpoint)),
       m_ctl(control::make_controller(ramped(cfg))),
@@ -147,9 +147,9 @@ double ClosedLoop::sample(double t, double y) {
   const int ell = m_cfg.horizon;
   Eigen::MatrixXd cmd(1, ell + 1);
   for (int j = 0; j <= ell; ++j)
-    cmd(0, j) = m_k + j < m_start_sample && m_sp.reference == "initial"
+    cmd(0, j) = !m_sp || (m_k + j < m_start_sample && m_sp->reference == "initial")
                     ? y
-                    : m_sp.at(t + j * m_cfg.sample_period, base);
+                    : m_sp->at(t + j * m_cfg.sample_period, base);
   const Eigen::VectorXd next = m_ctl->update(Eigen::VectorXd::Constant(1, y), cmd);
   // The channel is at u_k now: the end of the previous ramp.
   m_u0 = m_u1;
@@ -166,8 +166,8 @@ double ClosedLoop::input_at(double t) const {
 }
 
 double ClosedLoop::setpoint_at(double t) const {
-  if (m_sp.reference == "initial" && !std::isfinite(m_base)) return std::nan("");
-  return m_sp.at(t, m_base);
+  if (!m_sp || (m_sp->reference == "initial" && !std::isfinite(m_base))) return std::nan("");
+  return m_sp->at(t, m_base);
 }
 
 void ClosedLoop::save(io::Checkpoint& ck) const {

@@ -59,8 +59,10 @@ class ClosedLoop {
  public:
   /// `dt`: the flow step. Throws core::ConfigError at `where` (the [control] table) when the
   /// sample period or the start time is not a whole number of flow steps.
-  ClosedLoop(const control::ControllerConfig& cfg, SetpointConfig setpoint, double dt,
-             const core::SourcePos& where);
+  /// Without a setpoint (an open-loop schedule) the commands equal the measurement and the
+  /// recorded setpoint is NaN.
+  ClosedLoop(const control::ControllerConfig& cfg, std::optional<SetpointConfig> setpoint,
+             double dt, const core::SourcePos& where);
 
   const control::Controller& controller() const { return *m_ctl; }
   /// Whether a sample is due at the start of step `n` (state at t_n).
@@ -88,7 +90,7 @@ class ClosedLoop {
 
  private:
   control::ControllerConfig m_cfg;
-  SetpointConfig m_sp;
+  std::optional<SetpointConfig> m_sp;
   std::unique_ptr<control::Controller> m_ctl;
   double m_dt = 0.0;
   long m_steps_per_sample = 1, m_start_sample = 0;

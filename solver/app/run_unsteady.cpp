@@ -181,8 +181,8 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
                                                       c.motion.aft_tag);
   }
   if (c.controller) {
-    loop = std::make_unique<ClosedLoop>(*c.controller, c.setpoint.value_or(SetpointConfig{}),
-                                        c.time.dt, c.config.root().pos("control"));
+    loop = std::make_unique<ClosedLoop>(*c.controller, c.setpoint, c.time.dt,
+                                        c.config.root().pos("control"));
   } else if (plunge) {
     std::cout << "motion: no [control]: the channel stays fully open (u = 0), the mesh is fixed\n";
   }

@@ -154,4 +154,18 @@ TEST(RunnerLoop, CheckpointRoundTripContinuesIdentically) {
   EXPECT_THROW(d.restore(bad, "ck.h5"), io::CheckpointError);
 }
 
+TEST(RunnerLoop, WithoutSetpointTheCommandIsTheMeasurement) {
+  // An open-loop schedule: no [setpoint]; the record shows NaN, the controller sees zero error.
+  toml::table t = toml::parse(
+      "type = \"schedule\"\nsample_period = 0.06\nu_min = 0.0\nu_max = 0.5\nschedule = "
+      "[[0.12, 0.25]]\n");
+  toml::table resolved;
+  ClosedLoop loop(control::parse_controller_config(&t, resolved, nullptr), std::nullopt, 0.03, {});
+  EXPECT_TRUE(std::isnan(loop.setpoint_at(0.0)));
+  EXPECT_EQ(loop.sample(0.0, 17.0), 0.0);
+  EXPECT_EQ(loop.sample(0.06, 17.0), 0.25);  // u reaches 0.25 at t = 0.12
+  EXPECT_TRUE(std::isnan(loop.setpoint_at(0.1)));
+  EXPECT_NEAR(loop.input_at(0.09), 0.125, 1e-12);
+}
+
 }  // namespace
