@@ -21,6 +21,7 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.gmres_restart = 60;
   d.gmres_max_iterations = 120;
   d.line_search = 4;
+  d.refactor_interval = 50;
   return d;
 }
 
