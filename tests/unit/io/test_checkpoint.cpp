@@ -18,6 +18,7 @@
 #include "mesh/structured.hpp"
 #include "solver/io/checkpoint.hpp"
 #include "tests/unit/io/failing_writes.hpp"
+#include "tests/unit/io/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 using io::Checkpoint;
@@ -26,19 +27,9 @@ using io::CheckpointExpectations;
 
 namespace {
 
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("bleedfoil_ckpt_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::permissions(path, fs::perms::owner_all, fs::perm_options::add, ec);
-    fs::remove_all(path, ec);
-  }
+/// The io tests' scratch directory (tests/unit/io/temp_dir.hpp) with this file's prefix.
+struct TempDir : io_test::TempDir {
+  explicit TempDir(const std::string& name) : io_test::TempDir("ckpt", name) {}
 };
 
 template <class Fn>

@@ -17,24 +17,16 @@
 #include "solver/io/hdf5.hpp"
 #include "solver/io/xdmf.hpp"
 #include "tests/unit/io/failing_writes.hpp"
+#include "tests/unit/io/temp_dir.hpp"
 
 namespace fs = std::filesystem;
 
 namespace {
 
 /// Fresh directory per test under the system temp dir, removed at the end of the test.
-struct TempDir {
-  fs::path path;
-  explicit TempDir(const std::string& name)
-      : path(fs::temp_directory_path() /
-             ("bleedfoil_io_" + std::to_string(::getpid()) + "_" + name)) {
-    fs::remove_all(path);
-    fs::create_directories(path);
-  }
-  ~TempDir() {
-    std::error_code ec;
-    fs::remove_all(path, ec);
-  }
+/// The io tests' scratch directory (tests/unit/io/temp_dir.hpp) with this file's prefix.
+struct TempDir : io_test::TempDir {
+  explicit TempDir(const std::string& name) : io_test::TempDir("io", name) {}
 };
 
 std::string read_text(const fs::path& p) {
