@@ -1,0 +1,110 @@
+#!/usr/bin/python3
+"""Closed-loop results of bleedfoil runs: a Markdown table per controller and a comparison figure.
+
+usage: tools/results.py RUN_DIR [RUN_DIR ...] [--out PNG] [--last T]
+
+Reads RUN_DIR/control.csv (one row per controller sample) and RUN_DIR/case.toml (the controller
+type). The requested change is dr = r - y at the first sample with a setpoint (start_time).
+Figures per run:
+  - settle: the time after start_time from which |r - y| <= 10 % |dr| holds to the end of the run
+    ("-" when it never does, or is only met in the last sample);
+  - overshoot: how far y went past r, in % of |dr|;
+  - peak |e| after entering the band: the largest error after first reaching the band, in % of
+    |dr| (the identification transient of PCAC);
+  - steady error: mean r - y over the last T time units (default 10, or the last quarter of a
+    shorter run);
+  - effort: total variation sum |u_{k+1} - u_k| and the largest u;
+  - input limits: whether 0 <= u <= 0.5 held at every sample.
+"""
+import argparse
+import csv
+import math
+import sys
+import tomllib
+from pathlib import Path
+
+import numpy as np
+
+
+def load(d):
+    with open(Path(d) / "control.csv", newline="") as f:
+        rows = list(csv.DictReader(f))
+    col = lambda k: np.array([float(r[k]) for r in rows])
+    kind = "?"
+    case = Path(d) / "case.toml"
+    if case.exists():
+        with open(case, "rb") as f:
+            kind = tomllib.load(f).get("control", {}).get("type", kind)
+    return kind, col("t"), col("r"), col("y"), col("u"), col("lambda")
+
+
+def metrics(t, r, y, u, last):
+    on = np.isfinite(r)
+    i0 = int(np.argmax(on))
+    t0, dr = t[i0], r[i0] - y[i0]
+    e = r - y
+    band = 0.1 * abs(dr)
+    inside = np.abs(e) <= band
+    settle = None
+    for i in range(len(t) - 2, i0 - 1, -1):
+        if not inside[i]:
+            settle = t[i + 1] - t0 if i + 1 < len(t) - 1 else None
+            break
+    else:
+        settle = t[i0] - t0
+    first = np.argmax(inside[i0:]) + i0 if inside[i0:].any() else None
+    past = -np.sign(dr) * (y[i0:] - r[i0:])  # > 0 when y went beyond r
+    overshoot = max(0.0, float(np.max(past))) / abs(dr) * 100
+    peak = float(np.max(np.abs(e[first:]))) / abs(dr) * 100 if first is not None else math.nan
+    span = min(last, 0.25 * (t[-1] - t0))
+    tail = t >= t[-1] - span
+    steady = float(np.mean(e[tail]))
+    tv = float(np.sum(np.abs(np.diff(u[i0:]))))
+    ok = bool(np.all((u >= 0.0) & (u <= 0.5)))
+    return dict(t0=t0, dr=dr, settle=settle, overshoot=overshoot, peak=peak, steady=steady,
+                span=span, tv=tv, umax=float(np.max(u)), ok=ok, end=t[-1])
+
+
+def main() -> int:
+    ap = argparse.ArgumentParser(description=__doc__, formatter_class=argparse.RawDescriptionHelpFormatter)
+    ap.add_argument("runs", nargs="+")
+    ap.add_argument("--out")
+    ap.add_argument("--last", type=float, default=10.0)
+    a = ap.parse_args()
+    data = [(d, *load(d)) for d in a.runs]
+    print("| run | controller | t_end | dr | settle (+-10 %) | overshoot | peak e after band | "
+          "steady error (last) | sum abs du | max u | 0 <= u <= 0.5 |")
+    print("|---|---|---|---|---|---|---|---|---|---|---|")
+    for d, kind, t, r, y, u, lam in data:
+        m = metrics(t, r, y, u, a.last)
+        settle = f"{m['settle']:.2f}" if m["settle"] is not None else "-"
+        print(f"| {Path(d).name} | {kind} | {m['end']:.2f} | {m['dr']:+.4f} | {settle} | "
+              f"{m['overshoot']:.0f} % | {m['peak']:.0f} % | {m['steady']:+.2e} ({m['span']:.1f}) | "
+              f"{m['tv']:.3f} | {m['umax']:.3f} | {'yes' if m['ok'] else 'NO'} |")
+    if a.out:
+        import matplotlib
+
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+
+        fig, ax = plt.subplots(4, 1, sharex=True, figsize=(8, 9))
+        for d, kind, t, r, y, u, lam in data:
+            (line,) = ax[0].plot(t, y, label=f"{kind} ({Path(d).name})")
+            ax[0].plot(t, r, "--", color=line.get_color(), lw=0.8)
+            ax[1].plot(t, r - y, color=line.get_color())
+            ax[2].plot(t, u, color=line.get_color())
+            ax[3].plot(t, lam, color=line.get_color())
+        ax[0].set_ylabel("y (r dashed)")
+        ax[0].legend(fontsize=8)
+        ax[1].set_ylabel("e = r - y")
+        ax[2].set_ylabel("u")
+        ax[3].set_ylabel("lambda")
+        ax[3].set_xlabel("t")
+        fig.tight_layout()
+        fig.savefig(a.out, dpi=110)
+        print(f"\nwrote {a.out}")
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
