@@ -37,6 +37,7 @@ struct OutputOptions {
   int fields_every = 0;       ///< field output every N steps (0: only at the end)
   bool fields = true;         ///< write fields (HDF5 + XDMF) at all
   int checkpoint_every = 50;  ///< checkpoint every N steps (unsteady)
+  bool newton_log = false;    ///< newton.csv: every Newton iterate of every step (unsteady)
 };
 
 /// A loaded, validated case. Parsing fills config.resolved() with every default.

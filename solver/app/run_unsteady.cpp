@@ -321,15 +321,22 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     // same refactorization policy from here (bit-identical continuation).
     integ.invalidate_factorization();
   };
-  // Diagnostics (docs/running.md): BLEEDFOIL_TRACE_NEWTON=1 prints every Newton iterate.
-  if (const char* tr = std::getenv("BLEEDFOIL_TRACE_NEWTON"); tr && std::string(tr) != "0")
-    integ.set_newton_monitor([](const flow::SteadyIterate& it) {
-      std::cerr << fmt::format(
-          "  newton {:3d} cfl {:9.3g} rms[Rho] {:10.3e} drop {:9.3e} lin {:3d}{} alpha {} "
-          "t {:.2f} s\n",
-          it.iteration, it.cfl, it.rms[0], it.relative_drop, it.linear_iterations,
-          it.refactored ? " F" : "", it.relaxation, it.wall_time);
+  // Diagnostics: newton.csv, one row per Newton iterate (output.newton_log), continued on restart
+  // like history.csv.
+  std::unique_ptr<HistoryWriter> newton_csv;
+  if (c.output.newton_log) {
+    newton_csv = std::make_unique<HistoryWriter>(
+        out / "newton.csv",
+        "step,t,iteration,cfl,rms_rho,drop,gmres,refactored,relaxation,failed_attempts,wall_time",
+        "t", restart_time);
+    integ.set_newton_monitor([&](const flow::SteadyIterate& it) {
+      newton_csv->write_line(
+          fmt::format("{},{:.17g},{},{:.6g},{:.6e},{:.6e},{},{},{:.6g},{},{:.3f}",
+                      integ.step_index() + 1, integ.time() + c.time.dt, it.iteration, it.cfl,
+                      it.rms[0], it.relative_drop, it.linear_iterations, it.refactored ? 1 : 0,
+                      it.relaxation, it.failed_attempts, it.wall_time));
     });
+  }
   // A restarted run writes its fields as a series of its own (flow_rNNNNNN.xmf), so the series
   // of the first run stays complete.
   std::unique_ptr<io::FieldSeriesWriter> fields;

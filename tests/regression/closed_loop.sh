@@ -16,7 +16,7 @@ export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 cp "$src/tests/data/channel_loop.toml" "$tmp/loop.toml"
 fail() { echo "FAIL: $*"; exit 1; }
 run() { local log=$1; shift; "$bin" run "$@" > "$log" 2>&1 || { tail -5 "$log"; fail "run $*"; }; }
-run "$tmp/full.log" "$tmp/loop.toml" --out "$tmp/full"
+run "$tmp/full.log" "$tmp/loop.toml" --out "$tmp/full" --set output.newton_log=true
 run "$tmp/p1.log" "$tmp/loop.toml" --out "$tmp/part" --set time.t_end=0.36
 cp "$tmp/part/checkpoint.h5" "$tmp/half.h5"
 run "$tmp/p2.log" "$tmp/loop.toml" --out "$tmp/part" --restart "$tmp/half.h5"
@@ -46,6 +46,9 @@ for f in ("history.csv", "control.csv"):
     assert len(a) == len(b), f"{f}: {len(a)} vs {len(b)} rows"
     for i, (x, y) in enumerate(zip(strip(a), strip(b))):
         assert x == y, f"{f} row {i} differs:\n{x}\n{y}"
+nl = list(csv.DictReader(open(f"{sys.argv[1]}/newton.csv")))
+assert sorted({int(r["step"]) for r in nl}) == list(range(1, 25)), "newton.csv: not every step"
+assert sum(int(r["gmres"]) for r in nl) == sum(col("Linear_Solver_Iterations")), "newton.csv GMRES"
 print(f"ok: 24 steps = 12 + restart + 12 to the last digit; u in [{min(u)}, {max(u)}]; "
       f"lambda min {min(lam):.4f}")
 PY
