@@ -53,7 +53,7 @@ def metrics(t, r, y, u, last):
     else:
         settle = t[i0] - t0
     first = np.argmax(inside[i0:]) + i0 if inside[i0:].any() else None
-    past = -np.sign(dr) * (y[i0:] - r[i0:])  # > 0 when y went beyond r
+    past = np.sign(dr) * (y[i0:] - r[i0:])  # > 0 when y went beyond r
     overshoot = max(0.0, float(np.max(past))) / abs(dr) * 100
     peak = float(np.max(np.abs(e[first:]))) / abs(dr) * 100 if first is not None else math.nan
     span = min(last, 0.25 * (t[-1] - t0))
