@@ -47,8 +47,7 @@ void declare_steady_outputs(OutputRegistry& reg, int n_var,
 void declare_unsteady_outputs(OutputRegistry& reg, int n_var,
                               const std::vector<std::string>& wall_tags,
                               const std::vector<std::string>& probe_names = {},
-                              bool channel = false, bool actuator = false,
-                              bool controller = false);
+                              bool channel = false, bool actuator = false, bool controller = false);
 void set_force_outputs(OutputRegistry& reg, const flow::Forces& f);
 
 /// Unsteady mode (BDF time stepping), see run_unsteady.cpp.
