@@ -61,101 +61,6 @@ scheme = "bdf2"
 [motion]
 type = "analytic_wave"
 )",
-    // Unsteady bleed-channel case with the plunge actuator and a controller.
-    R"([case]
-name = "doc-loop"
-mode = "unsteady"
-[mesh]
-body = "naca"
-[flow]
-physics = "rans_sa"
-mach = 0.2
-reynolds = 1e5
-[bc.wall]
-type = "wall"
-[bc.channel_fore]
-type = "wall"
-[bc.channel_aft]
-type = "wall"
-[bc.farfield]
-type = "farfield"
-[time]
-scheme = "bdf2"
-[motion]
-type = "blended_plunge"
-centre = [0.1, 0.02]
-direction = [0.0, 1.0]
-[control]
-type = "pcaci"
-[setpoint]
-kind = "constant"
-reference = "initial"
-value = -0.01
-[initial]
-)",
-    // The same with a PI controller and a table of setpoint steps.
-    R"([case]
-name = "doc-loop-steps"
-mode = "unsteady"
-[mesh]
-body = "naca"
-[flow]
-physics = "rans_sa"
-mach = 0.2
-reynolds = 1e5
-[bc.wall]
-type = "wall"
-[bc.channel_fore]
-type = "wall"
-[bc.channel_aft]
-type = "wall"
-[bc.farfield]
-type = "farfield"
-[time]
-scheme = "bdf2"
-[motion]
-type = "blended_plunge"
-centre = [0.1, 0.02]
-direction = [0.0, 1.0]
-[control]
-type = "pi"
-kp = -1.0
-[setpoint]
-kind = "steps"
-reference = "absolute"
-times = [0.0, 10.0]
-values = [17.2, 17.19]
-)",
-    // Open-loop input schedule (plant characterisation): no [setpoint].
-    R"([case]
-name = "doc-loop-schedule"
-mode = "unsteady"
-[mesh]
-body = "naca"
-[flow]
-physics = "rans_sa"
-mach = 0.2
-reynolds = 1e5
-[bc.wall]
-type = "wall"
-[bc.channel_fore]
-type = "wall"
-[bc.channel_aft]
-type = "wall"
-[bc.farfield]
-type = "farfield"
-[time]
-scheme = "bdf2"
-[motion]
-type = "blended_plunge"
-centre = [0.1, 0.02]
-direction = [0.0, 1.0]
-[control]
-type = "schedule"
-u_min = 0.0
-u_max = 0.5
-schedule = [[0.6, 0.25]]
-)",
     // Body-fitted mesh with the bleed channel.
     R"([case]
 name = "doc-channel"
@@ -180,6 +85,57 @@ type = "farfield"
 };
 
 // Standalone controller cases (bleedfoil control): every plant type and forgetting rule.
+// Unsteady bleed-channel cases with the plunge actuator and a controller: [case] name, one head
+// (the rest of [case] and the other sections), then the [control] (+ [setpoint], [initial])
+// variants.
+const char* const k_loop_head = R"(mode = "unsteady"
+[mesh]
+body = "naca"
+[flow]
+physics = "rans_sa"
+mach = 0.2
+reynolds = 1e5
+[bc.wall]
+type = "wall"
+[bc.channel_fore]
+type = "wall"
+[bc.channel_aft]
+type = "wall"
+[bc.farfield]
+type = "farfield"
+[time]
+scheme = "bdf2"
+[motion]
+type = "blended_plunge"
+centre = [0.1, 0.02]
+direction = [0.0, 1.0]
+)";
+const char* const k_loop_tails[] = {
+    R"([control]
+type = "pcaci"
+[setpoint]
+kind = "constant"
+reference = "initial"
+value = -0.01
+[initial]
+)",
+    R"([control]
+type = "pi"
+kp = -1.0
+[setpoint]
+kind = "steps"
+reference = "absolute"
+times = [0.0, 10.0]
+values = [17.2, 17.19]
+)",
+    R"([control]
+type = "schedule"
+u_min = 0.0
+u_max = 0.5
+schedule = [[0.6, 0.25]]
+)",
+};
+
 const char* const k_control_examples[] = {
     R"([plant]
 type = "tf"
@@ -226,6 +182,11 @@ setpoint = [[0, 1.0]]
 std::vector<core::KeyDoc> collect_key_docs() {
   core::KeyRegistry::global().clear();
   for (const char* text : k_flow_examples) parse_case(core::Config::parse(text, "doc-example"));
+  int n = 0;
+  for (const char* tail : k_loop_tails)
+    parse_case(core::Config::parse(
+        "[case]\nname = \"doc-loop-" + std::to_string(n++) + "\"\n" + k_loop_head + tail,
+        "doc-example"));
   for (const char* text : k_control_examples) {
     core::Config cfg = core::Config::parse(text, "doc-example");
     parse_control_case(cfg);
