@@ -133,6 +133,12 @@ Case parse_case(core::Config config) {
       for (const auto& d : docs)
         core::KeyRegistry::global().record({d.path, d.type, d.def, d.allowed, d.doc});
       root.adopt("control", resolved, "Controller (PCAC, PCACi, PI)");
+      if (c.motion.type != "blended_plunge")
+        root.fail("control",
+                  "the controller drives the bleed channel: it needs motion.type = "
+                  "\"blended_plunge\", not \"" +
+                      c.motion.type + "\"",
+                  "motion.type = \"blended_plunge\" with [control]");
       const auto* type = resolved["type"].as_string();
       const bool feedback = !type || type->get() != "schedule";
       if (feedback && !root.has("setpoint"))

@@ -161,12 +161,6 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   RunContext ctx(c, out);
   flow::FiniteVolume& fv = *ctx.fv;
   const auto names = flow::residual_names(fv.n_var());
-  if (c.controller && c.motion.type != "blended_plunge")
-    c.config.root().fail("control",
-                         "the controller drives the bleed channel: it needs motion.type = "
-                         "\"blended_plunge\", not \"" +
-                             c.motion.type + "\"",
-                         "motion.type = \"blended_plunge\" with [control]");
   // The motion is checked over the whole input range before anything runs.
   if (const int rc = check_plunge(c, ctx); rc != 0) return rc;
   const std::vector<mesh::Vec2> x_ref = ctx.built.mesh.nodes;

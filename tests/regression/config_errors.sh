@@ -38,5 +38,14 @@ expect bad_choice "flow.physics: unknown value \"ranse\"" -- "$bin" check "$full
 expect unmapped_tag "channel_aft" -- "$bin" check "$full" --set bc.channel_aft.type=wal
 sed 's/^\[bc.farfield\]/[bc.far]/' "$full" > "$tmp/badtag.toml"
 expect tag_not_in_mesh "far" -- "$bin" mesh "$tmp/badtag.toml" --out "$tmp/out"
+# The closed loop: a controller needs the plunge and a setpoint; a setpoint needs a controller.
+loop="$2/cases/naca4412-bleed/quick-pcaci.toml"
+sed -e '/^r_in = /d' -e '/^r_out = /d' -e 's/^type = "blended_plunge"/type = "none"/' "$loop" > "$tmp/noplunge.toml"
+expect control_without_plunge 'control: the controller drives the bleed channel: it needs motion.type = "blended_plunge", not "none"' -- "$bin" run "$tmp/noplunge.toml" --out "$tmp/out"
+sed '/^\[setpoint\]/,$d' "$loop" > "$tmp/nosetpoint.toml"
+expect control_without_setpoint "setpoint: a [control] case needs a [setpoint] table" -- "$bin" run "$tmp/nosetpoint.toml" --out "$tmp/out"
+sed '/^\[control\]/,/^\[setpoint\]/{/^\[setpoint\]/!d}' "$loop" > "$tmp/nocontrol.toml"
+expect setpoint_without_control "setpoint: only with a [control] section" -- "$bin" run "$tmp/nocontrol.toml" --out "$tmp/out"
+expect setpoint_kind "setpoint.kind: unknown value" -- "$bin" run "$loop" --set setpoint.kind=ramp --out "$tmp/out"
 echo "$passes passed, $fails failed"
 [ $fails -eq 0 ]
