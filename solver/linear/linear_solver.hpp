@@ -55,9 +55,13 @@ std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name);
 
 /// UMFPACK (real, 32-bit indices). Iterative refinement is off by default (the solve is a
 /// preconditioner or followed by a Newton update); `refinement_steps` > 0 enables it.
+/// The fill-reducing column ordering is METIS nested dissection by default: on the cell graph
+/// of the 20,756-cell peer mesh one solve takes 29-42 ms against 54-73 ms with UMFPACK's own
+/// AMD/COLAMD choice, and a factorization 1.0 s against 1.3 s (tests/bench/bench_linalg.cpp).
 class UmfpackSolver final : public LinearSolver {
  public:
-  explicit UmfpackSolver(int refinement_steps = 0);
+  enum class Ordering { metis, amd };
+  explicit UmfpackSolver(int refinement_steps = 0, Ordering ordering = Ordering::metis);
   ~UmfpackSolver() override;
   UmfpackSolver(const UmfpackSolver&) = delete;
   UmfpackSolver& operator=(const UmfpackSolver&) = delete;
@@ -66,6 +70,9 @@ class UmfpackSolver final : public LinearSolver {
   void solve(const double* b, double* x) override;
   std::string name() const override { return "umfpack"; }
   FactorStats stats() const override { return m_stats; }
+  /// The column ordering UMFPACK reports it used in the last analyze() ("metis", "amd",
+  /// "colamd", "given", "none", or "" before any analysis).
+  std::string ordering_used() const;
 
  private:
   void free_numeric();

@@ -105,11 +105,13 @@ std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name) {
 
 // --- UMFPACK ---------------------------------------------------------------------------------
 
-UmfpackSolver::UmfpackSolver(int refinement_steps)
+UmfpackSolver::UmfpackSolver(int refinement_steps, Ordering ordering)
     : m_control(UMFPACK_CONTROL, 0.0), m_info(UMFPACK_INFO, 0.0) {
   umfpack_di_defaults(m_control.data());
   m_control[UMFPACK_PRL] = 0;
   m_control[UMFPACK_IRSTEP] = std::max(0, refinement_steps);
+  m_control[UMFPACK_ORDERING] =
+      ordering == Ordering::metis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
 }
 
 UmfpackSolver::~UmfpackSolver() {
@@ -142,6 +144,23 @@ void UmfpackSolver::analyze(const BlockSparseMatrix& A) {
   }
   ++m_stats.n_analyses;
   m_stats.n_factorizations = 0;
+}
+
+std::string UmfpackSolver::ordering_used() const {
+  if (m_stats.n_analyses == 0) return "";
+  switch (static_cast<int>(m_info[UMFPACK_ORDERING_USED])) {
+    case UMFPACK_ORDERING_METIS:
+      return "metis";
+    case UMFPACK_ORDERING_AMD:
+      // UMFPACK reports AMD for both of its own orderings; the strategy tells them apart.
+      return m_info[UMFPACK_STRATEGY_USED] == UMFPACK_STRATEGY_SYMMETRIC ? "amd" : "colamd";
+    case UMFPACK_ORDERING_GIVEN:
+      return "given";
+    case UMFPACK_ORDERING_NONE:
+      return "none";
+    default:
+      return "other";
+  }
 }
 
 void UmfpackSolver::factorize(const BlockSparseMatrix& A) {

@@ -8,6 +8,7 @@
 #include <cmath>
 #include <memory>
 #include <random>
+#include <string>
 
 #include "mesh/gmsh_io.hpp"
 #include "solver/linear/linear_solver.hpp"
@@ -46,16 +47,24 @@ const Problem& problem() {
   return p;
 }
 
-const char* solver_name(int i) {
-  return linalg::linear_solver_names().at(i).c_str();
+// 0..2: the factory's solvers by name (umfpack = UMFPACK with METIS); 3: UMFPACK with its own
+// AMD/COLAMD ordering, for comparison.
+std::unique_ptr<linalg::LinearSolver> make_solver(int i) {
+  if (i == 3)
+    return std::make_unique<linalg::UmfpackSolver>(0, linalg::UmfpackSolver::Ordering::amd);
+  return linalg::make_linear_solver(linalg::linear_solver_names().at(i));
+}
+
+std::string label(int i, const linalg::LinearSolver& s) {
+  return i == 3 ? "umfpack-amd" : s.name();
 }
 
 void BM_Factorize(benchmark::State& state) {
   const auto& p = problem();
-  auto solver = linalg::make_linear_solver(solver_name(state.range(0)));
+  auto solver = make_solver(static_cast<int>(state.range(0)));
   solver->analyze(p.A);
   for (auto _ : state) solver->factorize(p.A);
-  state.SetLabel(solver->name());
+  state.SetLabel(label(static_cast<int>(state.range(0)), *solver));
   state.counters["cells"] = p.cells;
   state.counters["nnz_A"] = static_cast<double>(p.A.values().size());
   state.counters["nnz_LU"] = solver->stats().nnz_factors;
@@ -63,7 +72,7 @@ void BM_Factorize(benchmark::State& state) {
 
 void BM_Solve(benchmark::State& state) {
   const auto& p = problem();
-  auto solver = linalg::make_linear_solver(solver_name(state.range(0)));
+  auto solver = make_solver(static_cast<int>(state.range(0)));
   solver->analyze(p.A);
   solver->factorize(p.A);
   std::vector<double> x(p.b.size()), r(p.b.size());
@@ -77,15 +86,15 @@ void BM_Solve(benchmark::State& state) {
     rr += (r[i] - p.b[i]) * (r[i] - p.b[i]);
     bb += p.b[i] * p.b[i];
   }
-  state.SetLabel(solver->name());
+  state.SetLabel(label(static_cast<int>(state.range(0)), *solver));
   state.counters["rel_residual"] = std::sqrt(rr / bb);
 }
 
 void BM_Analyze(benchmark::State& state) {
   const auto& p = problem();
-  auto solver = linalg::make_linear_solver(solver_name(state.range(0)));
+  auto solver = make_solver(static_cast<int>(state.range(0)));
   for (auto _ : state) solver->analyze(p.A);
-  state.SetLabel(solver->name());
+  state.SetLabel(label(static_cast<int>(state.range(0)), *solver));
 }
 
 void BM_Multiply(benchmark::State& state) {
@@ -99,21 +108,21 @@ void BM_Multiply(benchmark::State& state) {
 
 }  // namespace
 
-// Arg: 0 = umfpack, 1 = klu, 2 = ilu0.
+// Arg: 0 = umfpack (METIS), 1 = klu, 2 = ilu0, 3 = umfpack with AMD/COLAMD.
 BENCHMARK(BM_Analyze)
-    ->DenseRange(0, 2)
+    ->DenseRange(0, 3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Factorize)
-    ->DenseRange(0, 2)
+    ->DenseRange(0, 3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Solve)
-    ->DenseRange(0, 2)
+    ->DenseRange(0, 3)
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
     ->Repetitions(3)

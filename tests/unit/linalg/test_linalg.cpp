@@ -211,6 +211,30 @@ INSTANTIATE_TEST_SUITE_P(Linalg, DirectSolver, ::testing::Values("umfpack", "klu
 
 INSTANTIATE_TEST_SUITE_P(Linalg, AnySolver, ::testing::Values("umfpack", "klu", "ilu0"));
 
+TEST(UmfpackSolver, UsesMetisByDefaultAndBothOrderingsSolve) {
+  auto A = BlockSparseMatrix::from_edges(12 * 10, 5, grid_edges(12, 10));
+  fill_random(A, 5);
+  const Eigen::VectorXd b = random_vector(A.n_scalar(), 6);
+  for (auto ordering :
+       {linalg::UmfpackSolver::Ordering::metis, linalg::UmfpackSolver::Ordering::amd}) {
+    linalg::UmfpackSolver solver(0, ordering);
+    EXPECT_EQ(solver.ordering_used(), "");
+    solver.analyze(A);
+    solver.factorize(A);
+    if (ordering == linalg::UmfpackSolver::Ordering::metis)
+      EXPECT_EQ(solver.ordering_used(), "metis");
+    else
+      EXPECT_NE(solver.ordering_used(), "metis");
+    Eigen::VectorXd x(A.n_scalar());
+    solver.solve(b.data(), x.data());
+    EXPECT_LE((A.to_dense() * x - b).norm() / b.norm(), 1e-12);
+  }
+  // The factory's solver is the METIS one.
+  auto any = linalg::make_linear_solver("umfpack");
+  any->analyze(A);
+  EXPECT_EQ(dynamic_cast<linalg::UmfpackSolver&>(*any).ordering_used(), "metis");
+}
+
 TEST(KluSolver, RefactorReusesPivots) {
   auto A = BlockSparseMatrix::from_edges(30, 4, grid_edges(6, 5));
   fill_random(A, 3);
