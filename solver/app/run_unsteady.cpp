@@ -27,6 +27,51 @@ namespace app {
 
 namespace {
 
+/// The diagnostic output of a failed step: failed.xmf (+ failed_*.h5), one output holding the
+/// state Newton ended with on the geometry of the failed attempt, the usual cell fields, the
+/// magnitude of the unsteady density residual per unit area and an admissibility flag
+/// (1 = positive finite density and pressure). Returns the index path, or nothing when no
+/// attempt failed.
+std::optional<std::filesystem::path> write_failure_fields(RunContext& ctx,
+                                                          flow::BdfIntegrator& integ,
+                                                          const std::filesystem::path& out) {
+  const flow::FailedAttempt* f = integ.last_failure();
+  if (!f) return std::nullopt;
+  integ.show_failure();
+  const mesh::Mesh2D& m = ctx.fv->mesh();
+  const int nc = m.n_cells(), nv = ctx.fv->n_var();
+  std::vector<io::Field> cells = ctx.cell_fields(f->U);
+  io::Field res{"Density_Residual", 1, std::vector<double>(nc, std::nan(""))};
+  if (f->residual.size() == static_cast<Eigen::Index>(nc) * nv)
+    for (int c = 0; c < nc; ++c)
+      res.values[c] = std::abs(f->residual[static_cast<Eigen::Index>(c) * nv]) / m.cell_area[c];
+  io::Field ok{"Admissible", 1, std::vector<double>(nc, 1.0)};
+  const auto* p = [&]() -> const io::Field* {
+    for (const auto& x : cells)
+      if (x.name == "Pressure") return &x;
+    return nullptr;
+  }();
+  for (int c = 0; c < nc; ++c) {
+    const double rho = f->U[static_cast<Eigen::Index>(c) * nv];
+    const double pc = p ? p->values[c] : 1.0;
+    if (!(std::isfinite(rho) && rho > 0.0 && std::isfinite(pc) && pc > 0.0)) ok.values[c] = 0.0;
+  }
+  io::Field worst{"Worst_Cell", 1, std::vector<double>(nc, 0.0)};
+  if (f->worst_cell >= 0 && f->worst_cell < nc) worst.values[f->worst_cell] = 1.0;
+  cells.push_back(std::move(res));
+  cells.push_back(std::move(ok));
+  cells.push_back(std::move(worst));
+  io::FieldSeriesWriter w(out, m, ctx.wall_tags, "failed");
+  std::vector<io::Field> surf;
+  try {
+    ctx.write_surface(f->U, out / "failed_surface.csv", &surf, &w.surface_faces());
+  } catch (const std::exception&) {
+    surf.clear();  // wall quantities not evaluable at this state; the cell fields still say why
+  }
+  w.write(m, static_cast<int>(integ.step_index() + 1), f->time, cells, surf);
+  return w.index_path();
+}
+
 /// Set by SIGINT/SIGTERM: the run finishes the current step, checkpoints and exits 0.
 volatile std::sig_atomic_t g_stop_signal = 0;
 extern "C" void on_stop_signal(int sig) {
@@ -450,6 +495,14 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
             integ.time(), out.string());
       } catch (const std::exception& w) {
         std::cerr << "error: " << w.what() << "\n";
+      }
+      try {
+        if (const auto path = write_failure_fields(ctx, integ, out)) {
+          std::cerr << fmt::format("wrote the failed state (t = {}) to {}\n",
+                                   integ.last_failure()->time, path->string());
+        }
+      } catch (const std::exception& w) {
+        std::cerr << "error: the diagnostic output of the failed state: " << w.what() << "\n";
       }
       return 3;
     }

@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <cmath>
+#include <limits>
+
 namespace flow {
 
 TimeOptions TimeOptions::parse(core::Section s) {
@@ -123,6 +126,7 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
     why = e.what();
   }
   if (!ok) {
+    record_failure(dt, why);
     if (motion) set_mesh(m_lv.x);  // back to the last good geometry
     return false;
   }
@@ -136,6 +140,50 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
   m_lv.has_previous = true;
   m_lv.time += dt;
   return true;
+}
+
+void BdfIntegrator::record_failure(double dt, std::string& why) {
+  FailedAttempt f;
+  f.time = m_lv.time + dt;
+  f.dt = dt;
+  f.U = m_U;
+  f.x = m_mesh.nodes;
+  f.reason = why;
+  const int nc = m_fv.n_cells(), nv = m_fv.n_var();
+  int bad = -1;
+  if (!m_fv.admissible(m_U, &bad) && bad >= 0) {
+    f.worst_cell = bad;
+  }
+  try {
+    Eigen::VectorXd R;
+    m_fv.residual(m_U, R);
+    R.array() += m_term.diag.array() * m_U.array();
+    R += m_term.rhs;
+    f.residual = std::move(R);
+  } catch (const std::exception&) {
+    f.residual.resize(0);  // not evaluable at this state; the reason already says why
+  }
+  if (f.worst_cell < 0 && f.residual.size() == static_cast<Eigen::Index>(nc) * nv) {
+    double worst = -1.0;
+    for (int c = 0; c < nc; ++c) {
+      const double r =
+          std::abs(f.residual[static_cast<Eigen::Index>(c) * nv]) / m_mesh.cell_area[c];
+      if (!std::isfinite(r) || r > worst) {
+        worst = std::isfinite(r) ? r : std::numeric_limits<double>::infinity();
+        f.worst_cell = c;
+        if (!std::isfinite(r)) break;
+      }
+    }
+    if (f.worst_cell >= 0)
+      why += fmt::format("; largest density residual ({:.3g} per unit area) at {}", worst,
+                         m_fv.describe_cell(f.worst_cell));
+  }
+  m_failure = std::move(f);
+}
+
+void BdfIntegrator::show_failure() {
+  if (m_failure && static_cast<int>(m_failure->x.size()) == m_mesh.n_nodes())
+    set_mesh(m_failure->x);
 }
 
 BdfStepReport BdfIntegrator::step(double dt, const MotionFunction& motion) {

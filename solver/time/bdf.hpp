@@ -21,6 +21,7 @@
 /// then BdfStepError is thrown with the integrator left at the last good state.
 #include <Eigen/Core>
 #include <functional>
+#include <optional>
 #include <stdexcept>
 #include <string>
 #include <vector>
@@ -48,6 +49,18 @@ struct TimeOptions {
 class BdfStepError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
+};
+
+/// The last attempt that failed (for the diagnostic output of a run that stops): its target
+/// time and step size, the state Newton ended with, the node positions of that attempt and its
+/// unsteady residual (empty when it could not be evaluated).
+struct FailedAttempt {
+  double time = 0.0, dt = 0.0;
+  Eigen::VectorXd U;
+  std::vector<mesh::Vec2> x;
+  Eigen::VectorXd residual;
+  int worst_cell = -1;  ///< largest |density residual| / area, or the first inadmissible cell
+  std::string reason;
 };
 
 /// Node positions at time t (nullptr: fixed mesh).
@@ -97,6 +110,11 @@ class BdfIntegrator {
   const TimeOptions& options() const { return m_opt; }
   /// Drop the kept preconditioner factorization (at checkpoints: a restart starts without one).
   void invalidate_factorization() { m_newton.invalidate_factorization(); }
+  /// The last failed attempt since construction (nullptr if none).
+  const FailedAttempt* last_failure() const { return m_failure ? &*m_failure : nullptr; }
+  /// Move the mesh to the geometry of the last failed attempt, for a diagnostic output; the
+  /// time levels stay the last good ones (step() is not to be called afterwards).
+  void show_failure();
   /// Called after every accepted Newton iteration of every (sub-)step (diagnostics).
   void set_newton_monitor(SteadyMonitor monitor) { m_monitor = std::move(monitor); }
 
@@ -104,6 +122,9 @@ class BdfIntegrator {
   /// One attempt of a single step; false on failure (levels unchanged).
   bool attempt(double dt, const MotionFunction& motion, BdfStepReport& rep, std::string& why);
   void set_mesh(const std::vector<mesh::Vec2>& x);
+  /// Keep the failed attempt (state, geometry, residual, worst cell); appends the worst cell
+  /// to `why` when the reason does not name one.
+  void record_failure(double dt, std::string& why);
 
   FiniteVolume& m_fv;
   mesh::Mesh2D& m_mesh;
@@ -112,6 +133,7 @@ class BdfIntegrator {
   NewtonKrylovSolver m_newton;
   SteadyMonitor m_monitor;
   BdfLevels m_lv;
+  std::optional<FailedAttempt> m_failure;
   // workspace
   std::vector<mesh::Vec2> m_x_new, m_face_velocity;
   std::vector<double> m_swept, m_grid_flux, m_area_now;
