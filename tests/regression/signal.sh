@@ -1,31 +1,73 @@
 #!/usr/bin/env bash
-# SIGINT finishes the current step, writes checkpoint.h5 and exits 0 with a message; the history
-# has whole rows only, and --restart from that checkpoint runs the remaining steps to t_end.
+# SIGINT and SIGTERM finish the current step, write checkpoint.h5 and exit 0 with a message; the
+# history has whole rows only, and --restart from that checkpoint runs the remaining steps to
+# t_end. Tried on the moving square (tests/data/square_unsteady.toml, both signals) and on the
+# closed loop (tests/data/channel_loop.toml, SIGTERM): there control.csv has whole rows too and,
+# after the restart, one row per sample k = 0..12 with u within [u_min, u_max], the history one
+# row per step.
 set -u
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
-cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" "$tmp/"
+cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" \
+  "$src/tests/data/channel_loop.toml" "$tmp/"
 fail() { echo "FAIL: $*"; exit 1; }
-"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/run" --set time.t_end=5000 \
-  --set output.checkpoint_every=1000000 > "$tmp/log" 2>&1 &
-pid=$!
-for _ in $(seq 100); do [ -s "$tmp/run/history.csv" ] && break; sleep 0.1; done
-sleep 0.5
-kill -INT $pid
-wait $pid; rc=$?
-[ $rc -eq 0 ] || { tail -5 "$tmp/log"; fail "exit $rc after SIGINT, expected 0"; }
-grep -q "stopped by SIGINT after step" "$tmp/log" || { tail -3 "$tmp/log"; fail "no stop message"; }
-[ -f "$tmp/run/checkpoint.h5" ] || fail "no checkpoint"
-/usr/bin/python3 - "$tmp/run/history.csv" <<'PY' || exit 1
+
+# stop CASE DIR SIGNAL ROWS [run options]: start a run, send SIGNAL once the history has ROWS
+# rows, and check the clean stop.
+stop() {
+  local case=$1 dir=$2 sig=$3 rows=$4; shift 4
+  "$bin" run "$tmp/$case" --out "$tmp/$dir" "$@" > "$tmp/$dir.log" 2>&1 &
+  local pid=$!
+  for _ in $(seq 300); do
+    [ -s "$tmp/$dir/history.csv" ] && [ "$(wc -l < "$tmp/$dir/history.csv")" -gt "$rows" ] && break
+    sleep 0.02
+  done
+  kill -"$sig" $pid
+  wait $pid; local rc=$?
+  [ $rc -eq 0 ] || { tail -5 "$tmp/$dir.log"; fail "$case: exit $rc after SIG$sig, expected 0"; }
+  grep -q "stopped by SIG$sig after step" "$tmp/$dir.log" || { tail -3 "$tmp/$dir.log"; fail "$case: no SIG$sig stop message"; }
+  [ -f "$tmp/$dir/checkpoint.h5" ] || fail "$case: no checkpoint after SIG$sig"
+}
+# resume CASE DIR [run options]: --restart from the checkpoint, to the end.
+resume() {
+  local case=$1 dir=$2; shift 2
+  "$bin" run "$tmp/$case" --out "$tmp/$dir" --restart "$tmp/$dir/checkpoint.h5" "$@" \
+    > "$tmp/$dir.log2" 2>&1 || { tail -5 "$tmp/$dir.log2"; fail "$case: restart after the signal"; }
+  grep -q "wrote .*checkpoint.h5" "$tmp/$dir.log2" || fail "$case: restart did not finish"
+}
+
+for sig in INT TERM; do
+  stop square_unsteady.toml "sq$sig" $sig 2 --set time.t_end=5000 --set output.checkpoint_every=1000000
+  /usr/bin/python3 - "$tmp/sq$sig/history.csv" <<'PY' || exit 1
 import csv, sys
 rows = list(csv.reader(open(sys.argv[1])))
 assert all(len(r) == len(rows[0]) for r in rows), "torn row"
 n = int(rows[-1][0]); assert 0 < n < 100000, n
 print("ok: stopped after step", n)
 PY
-"$bin" run "$tmp/square_unsteady.toml" --out "$tmp/run" --restart "$tmp/run/checkpoint.h5" --set time.t_end=$(/usr/bin/python3 -c "
-import csv; r=list(csv.reader(open('$tmp/run/history.csv'))); print(float(r[-1][1]) + 0.25)") > "$tmp/log2" 2>&1 \
-  || { tail -5 "$tmp/log2"; fail "restart after SIGINT"; }
-grep -q "wrote .*checkpoint.h5" "$tmp/log2" || fail "restart did not finish"
-echo "ok: restarted and finished"
+  t_next=$(/usr/bin/python3 -c "
+import csv; r=list(csv.reader(open('$tmp/sq$sig/history.csv'))); print(float(r[-1][1]) + 0.25)")
+  resume square_unsteady.toml "sq$sig" --set time.t_end="$t_next"
+  echo "ok: SIG$sig on the square: restarted and finished"
+done
+
+# After step 9: the controller has commanded (start_time 0.12 = step 4) and the stop falls
+# between two samples.
+stop channel_loop.toml loop TERM 10 --set output.checkpoint_every=1000000
+n_stop=$(tail -1 "$tmp/loop/history.csv" | cut -d, -f1)
+[ "$n_stop" -ge 9 ] && [ "$n_stop" -lt 24 ] || fail "SIGTERM stopped the loop at step $n_stop, expected 9..23"
+resume channel_loop.toml loop
+/usr/bin/python3 - "$tmp/loop" "$n_stop" <<'PY' || exit 1
+import csv, sys
+d, n_stop = sys.argv[1], int(sys.argv[2])
+h = list(csv.reader(open(f"{d}/history.csv")))
+c = list(csv.reader(open(f"{d}/control.csv")))
+for rows, f in ((h, "history"), (c, "control")):
+    assert all(len(r) == len(rows[0]) for r in rows), f"torn row in {f}.csv"
+assert [int(r[0]) for r in h[1:]] == list(range(25)), "history rows are not steps 0..24"
+assert [int(r[0]) for r in c[1:]] == list(range(13)), "control rows are not samples 0..12"
+U = c[0].index("u")
+assert all(0.0 <= float(r[U]) <= 0.5 for r in c[1:]), "u outside [0, 0.5]"
+print(f"ok: SIGTERM in the closed loop after step {n_stop}; restarted to step 24, 13 samples")
+PY
