@@ -20,6 +20,10 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.max_iterations = 30;
   d.gmres_restart = 60;
   d.gmres_max_iterations = 120;
+  // GMRES to 1e-4: the first Newton iterate of a step then usually meets the 3-order stop rule
+  // alone. Measured on the quick PCACi case, 50 steps from the developed flow: 50 Newton
+  // iterations and 703 GMRES iterations in 29 s, against 104 and 1290 in 52 s with 1e-3.
+  d.gmres_tolerance = 1e-4;
   d.line_search = 4;
   d.refactor_interval = 50;
   return d;
