@@ -275,16 +275,18 @@ class Pcac final : public Controller {
       for (auto& v : m_y) v = y - m_y0;
     }
     const Eigen::VectorXd yt = y - m_y0;
+    m_diag.note.clear();
     // 1. identification
     if (yt.allFinite()) {
       const Eigen::MatrixXd phi = Rls::regressor(m_y, m_u, n, p, m);
       m_rls.update(yt, phi);
+      if (m_rls.last_update_skipped())
+        m_diag.note = "RLS update skipped (ill-conditioned or non-finite); estimate kept";
     }
     m_y.insert(m_y.begin(), yt.allFinite() ? yt : m_y.front());
     m_y.pop_back();
     m_diag.theta = m_rls.theta();
     m_diag.lambda = m_rls.lambda();
-    m_diag.note.clear();
     const Eigen::VectorXd uk = clip(m_u[0], m_c.u_min, m_c.u_max);
     Eigen::VectorXd next = m_c.u_init;
     if (!is_active(m_c, m_k)) {
@@ -293,7 +295,8 @@ class Pcac final : public Controller {
     } else if (!yt.allFinite()) {
       next = uk;
       m_diag.qp_status = "held";
-      m_diag.note = "non-finite measurement";
+      m_diag.note +=
+          std::string(m_diag.note.empty() ? "" : "; ") + "non-finite measurement; input held";
     } else {
       next = solve(uk, cmd);
     }
@@ -424,8 +427,8 @@ class Pcac final : public Controller {
     m_diag.qp_status = to_string(res.status);
     m_diag.qp_iterations = res.iterations;
     if (res.status != QpStatus::optimal || !res.x.allFinite()) {
-      m_diag.note =
-          "QP " + std::string(to_string(res.status)) + ": " + res.message + "; input held";
+      m_diag.note += std::string(m_diag.note.empty() ? "" : "; ") + "QP " +
+                     std::string(to_string(res.status)) + ": " + res.message + "; input held";
       m_diag.predicted_y.resize(0);
       m_diag.planned_u.resize(0);
       return uk;

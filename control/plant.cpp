@@ -246,7 +246,7 @@ std::string loop_csv_header(const ControllerConfig& c) {
     s += ",theta_";
     s += std::to_string(i);
   }
-  s += ",qp_status,qp_iterations";
+  s += ",qp_status,qp_iterations,event";
   return s;
 }
 
@@ -255,7 +255,13 @@ std::string loop_csv_row(const LoopRow& r) {
   s.precision(17);
   s << r.k << "," << r.t << "," << r.r << "," << r.y << "," << r.e << "," << r.u << "," << r.lambda;
   for (Eigen::Index i = 0; i < r.theta.size(); ++i) s << "," << r.theta[i];
-  s << "," << r.qp_status << "," << r.qp_iterations;
+  std::string event = r.event;
+  for (char& ch : event) {
+    if (ch == ',') ch = ';';
+    if (ch == '"') ch = '\'';
+    if (ch == '\n' || ch == '\r') ch = ' ';
+  }
+  s << "," << r.qp_status << "," << r.qp_iterations << "," << event;
   return s.str();
 }
 
@@ -272,7 +278,7 @@ void run_loop(Plant& plant, Controller& ctl, const LoopConfig& loop, long first_
     const Eigen::VectorXd next = ctl.update(Eigen::VectorXd::Constant(1, y), cmd);
     const Diagnostics& d = ctl.diagnostics();
     on_row({k, static_cast<double>(k) * c.sample_period, cmd(0, 0), y, cmd(0, 0) - y, u_now,
-            d.lambda, d.theta, d.qp_status, d.qp_iterations});
+            d.lambda, d.theta, d.qp_status, d.qp_iterations, d.note});
     plant.advance();
     u_now = next(0);
     ++rows;

@@ -93,11 +93,14 @@ struct LoopRow {
   Eigen::VectorXd theta;
   std::string qp_status;
   int qp_iterations;
+  std::string event;  ///< what the controller did about a fault (Diagnostics::note), or empty
 };
 
 /// control.csv, the closed-loop record of `bleedfoil control` and of `bleedfoil run`: header
-/// "k,t,r,y,e,u,lambda[,theta_1..theta_N],qp_status,qp_iterations" (theta columns for PCAC and
-/// PCACi: N = theta_size(n_hat, p, m)), and one row per sample (doubles with 17 digits).
+/// "k,t,r,y,e,u,lambda[,theta_1..theta_N],qp_status,qp_iterations,event" (theta columns for PCAC
+/// and PCACi: N = theta_size(n_hat, p, m)), and one row per sample (doubles with 17 digits).
+/// `event` is empty unless the controller met a fault (a failed QP, a skipped RLS update, a
+/// non-finite measurement) and says what it did; commas and quotes in it become ';' and '\''.
 std::string loop_csv_header(const ControllerConfig& c);
 std::string loop_csv_row(const LoopRow& r);
 

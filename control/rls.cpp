@@ -103,7 +103,8 @@ void Rls::update_with_lambda(const Eigen::VectorXd& y, const Eigen::MatrixXd& ph
   Eigen::MatrixXd P = L - Lphit * llt.solve(Lphit.transpose());
   P = 0.5 * (P + P.transpose()).eval();
   const Eigen::VectorXd theta = m_theta + P * (phi.transpose() * z);
-  if (llt.info() != Eigen::Success || !P.allFinite() || !theta.allFinite()) return;
+  m_skipped = llt.info() != Eigen::Success || !P.allFinite() || !theta.allFinite();
+  if (m_skipped) return;
   m_P = std::move(P);
   m_theta = theta;
   m_lambda = lambda;

@@ -84,6 +84,9 @@ class Rls {
   const Eigen::VectorXd& theta() const { return m_theta; }
   const Eigen::MatrixXd& P() const { return m_P; }
   double lambda() const { return m_lambda; }
+  /// True when the last update was skipped (innovation covariance not positive definite, or a
+  /// non-finite covariance or estimate): theta and P kept their previous values.
+  bool last_update_skipped() const { return m_skipped; }
   /// A-priori residual of the last update.
   const Eigen::VectorXd& residual() const { return m_z; }
   /// F_i (i = 1..n) and G_i (i = 0..n), p x p and p x m, from theta.
@@ -99,6 +102,7 @@ class Rls {
   Eigen::MatrixXd m_P;
   Eigen::VectorXd m_z;
   double m_lambda = 1.0;
+  bool m_skipped = false;
   VrfRule m_vrf;
 };
 

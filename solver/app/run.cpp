@@ -208,7 +208,10 @@ int cmd_list_outputs() {
       {"qp_status",
        "optimal | infeasible | max_iterations | ... | inactive (before start_time) | "
        "held | pi | schedule"},
-      {"qp_iterations", "active-set iterations of the QP"}};
+      {"qp_iterations", "active-set iterations of the QP"},
+      {"event",
+       "empty, or the controller's fault and what it did: a failed QP (input held), a skipped "
+       "RLS update (estimate kept), a non-finite measurement (input held)"}};
   for (const auto& [name, what] : control_columns)
     std::cout << fmt::format("{:<26} {:<10} {}\n", name, "control", what);
   return 0;

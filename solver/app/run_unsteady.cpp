@@ -417,7 +417,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       const double r = loop->setpoint_at(t);
       control_csv->write_line(
           control::loop_csv_row({loop->samples() - 1, t, r, y, r - y, u_k, d.lambda, d.theta,
-                                 d.qp_status, d.qp_iterations}));
+                                 d.qp_status, d.qp_iterations, d.note}));
     }
     reg.set("Time_Iter", static_cast<double>(n));
     reg.set("Cur_Time", t);

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -163,6 +164,13 @@ TEST(Controller, QpFailureHoldsInputWithinLimits) {
     if (rows[k - 1].qp_status == "max_iterations") {
       ++held;
       EXPECT_EQ(rows[k].u, rows[k - 1].u);
+      // The event names the fault and what was done; the row stays one CSV record.
+      EXPECT_NE(rows[k - 1].event.find("QP max_iterations"), std::string::npos)
+          << rows[k - 1].event;
+      EXPECT_NE(rows[k - 1].event.find("input held"), std::string::npos);
+      const std::string line = loop_csv_row(rows[k - 1]), head = loop_csv_header(c.control);
+      EXPECT_EQ(std::count(line.begin(), line.end(), ','),
+                std::count(head.begin(), head.end(), ','));
     }
   }
   EXPECT_GT(held, 0);

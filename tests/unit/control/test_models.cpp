@@ -86,6 +86,27 @@ TEST(Rls, ConvergesToTrueCoefficientsNoiseFree) {
   }
 }
 
+TEST(Rls, IllConditionedUpdateIsSkippedAndReported) {
+  RlsOptions o;
+  o.n = 2;
+  o.theta0 = VectorXd::Constant(5, 0.01);
+  o.forgetting = Forgetting::none;
+  o.p0 = 1e300;  // phi P phi^T overflows for a regressor of size ~1e5
+  Rls rls(o);
+  MatrixXd phi = MatrixXd::Constant(1, 5, 1e5);
+  const VectorXd theta0 = rls.theta();
+  const MatrixXd P0 = rls.P();
+  rls.update(VectorXd::Constant(1, 1.0), phi);
+  EXPECT_TRUE(rls.last_update_skipped());
+  EXPECT_EQ(rls.theta(), theta0);
+  EXPECT_EQ(rls.P(), P0);
+  // A well-posed update afterwards is taken and clears the flag.
+  Rls ok(RlsOptions{2, 1, 1, 1000, VectorXd::Constant(5, 0.01)});
+  ok.update(VectorXd::Constant(1, 1.0), MatrixXd::Constant(1, 5, 0.5));
+  EXPECT_FALSE(ok.last_update_skipped());
+  EXPECT_NE(ok.theta(), theta0);
+}
+
 TEST(Rls, EqualsBatchLeastSquaresOfCost4) {
   // MIMO (p = 2, m = 2), noisy data, VRF so that the lambda_k vary.
   std::mt19937_64 g(3);

@@ -247,7 +247,7 @@ TEST(Schedule, ExecutableRunsAScheduleCase) {
   std::ifstream csv(tmp / "out" / "control.csv");
   std::string header, line;
   std::getline(csv, header);
-  EXPECT_EQ(header, "k,t,r,y,e,u,lambda,qp_status,qp_iterations");
+  EXPECT_EQ(header, "k,t,r,y,e,u,lambda,qp_status,qp_iterations,event");
   int n = 0;
   while (std::getline(csv, line)) {
     EXPECT_TRUE(has(line, ",schedule,0")) << line;
