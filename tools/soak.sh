@@ -12,17 +12,75 @@
 # so the two follow the same refactorization policy.
 #
 # usage: tools/soak.sh [STEPS=5000] [SEED=1] [EVERY=500] [OUT=runs/soak]
+#        tools/soak.sh --compare [OUT=runs/soak]
+# SOAK_SECONDS=N (environment) stops both runs with SIGTERM after N seconds and compares the
+# steps both reached; --compare only compares what OUT holds (e.g. after the runs were stopped).
+# A partial comparison says so and how many steps it covers.
 # The two runs go in parallel (one core each, OMP_NUM_THREADS=1). The initial flow is
 # runs/naca4412-bleed-quick-open/checkpoint.h5, produced first when it is missing.
 # Results: OUT/summary.txt; exit 0 when both checks hold.
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
+compare_only=0
+if [ "${1:-}" = "--compare" ]; then compare_only=1; shift; set -- "" "" "" "${1:-}"; fi
 steps=${1:-5000}
 seed=${2:-1}
 every=${3:-500}
 out=$(realpath -m "${4:-$here/runs/soak}")
 bin=$here/build/bleedfoil
 py=/usr/bin/python3
+summary() {
+  $py - "$out" "$steps" "$1" <<'PY' | tee "$out/summary.txt"
+import csv, re, sys
+out, steps, wall = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+try:
+    steps = round(float(re.search(r'(?m)^t_end = (.*)$', open(f"{out}/soak.toml").read()).group(1)) / 0.03)
+except Exception:
+    pass
+ok = True
+def table(path):
+    rows = list(csv.reader(open(path)))
+    head = rows[0]
+    drop = head.index("Time(sec)") if "Time(sec)" in head else None
+    return head, [[v for i, v in enumerate(r) if i != drop] for r in rows[1:] if len(r) == len(head)]
+n_common = None
+for name in ("history.csv", "control.csv"):
+    ha, a = table(f"{out}/full/{name}")
+    hb, b = table(f"{out}/restarted/{name}")
+    n = min(len(a), len(b))
+    same = ha == hb and a[:n] == b[:n]
+    diff = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)
+    print(f"{name}: {len(a)} rows uninterrupted, {len(b)} restarted; the first {n}: "
+          + ("identical (all columns but Time(sec))" if same else f"DIFFERENT from row {diff}"))
+    ok &= same
+    if name == "history.csv":
+        n_common = n - 1  # steps 1..n-1 after row 0
+partial = n_common < steps
+print(f"steps compared: {n_common} of {steps}" + (" (PARTIAL: the runs were stopped before the end)" if partial else ""))
+rss = list(csv.DictReader(open(f"{out}/full/rss.csv")))
+seg = list(csv.DictReader(open(f"{out}/restarted/segments.csv")))
+if rss:
+    first_seg = int(seg[0]["last_step"]) if seg else 0
+    base = next((r for r in rss if int(r["rows"]) >= first_seg), rss[-1])
+    end = rss[-1]
+    grow = int(end["VmRSS_kB"]) - int(base["VmRSS_kB"])
+    flat = int(end["VmRSS_kB"]) <= 1.05 * int(base["VmRSS_kB"]) + 8192
+    print(f"uninterrupted RSS: {int(base['VmRSS_kB'])/1024:.1f} MiB after {base['rows']} steps, "
+          f"{int(end['VmRSS_kB'])/1024:.1f} MiB after {end['rows']} steps (growth {grow/1024:+.1f} MiB), "
+          f"peak {int(end['VmHWM_kB'])/1024:.1f} MiB: " + ("flat" if flat else "GROWING"))
+    ok &= flat
+if seg:
+    peaks = [int(s["peak_rss_kB"]) for s in seg]
+    print(f"restarted segments completed: {len(seg)}, peak RSS first {peaks[0]/1024:.1f} MiB, last "
+          f"{peaks[-1]/1024:.1f} MiB, max {max(peaks)/1024:.1f} MiB")
+print(f"wall time {wall} s for both runs in parallel; " + ("PASS" if ok else "FAIL") + (" (partial)" if partial else ""))
+sys.exit(0 if ok else 1)
+PY
+}
+if [ $compare_only -eq 1 ]; then
+  summary 0
+  exit $?
+fi
 [ -x "$bin" ] || { echo "soak: $bin not built; run tools/test.sh or tools/run.sh first" >&2; exit 2; }
 case $steps$every in *[!0-9]*) echo "soak: STEPS and EVERY must be positive integers" >&2; exit 2 ;; esac
 [ "$steps" -gt 0 ] && [ "$every" -gt 0 ] || { echo "soak: STEPS and EVERY must be > 0" >&2; exit 2; }
@@ -67,7 +125,7 @@ if [ ! -s "$initial" ]; then
     > "$out/open.log" 2>&1
 fi
 
-rm -rf "$out/full" "$out/restarted"
+rm -rf "$out/full" "$out/restarted" "$out/deadline"
 mkdir -p "$out/full" "$out/restarted"
 start=$(date +%s)
 # Uninterrupted run, its memory sampled every 10 s.
@@ -89,7 +147,7 @@ full_job=$!
   echo "segment,first_step,last_step,wall_s,peak_rss_kB" > "$out/restarted/segments.csv"
   done_steps=0
   seg=0
-  while [ $done_steps -lt "$steps" ]; do
+  while [ $done_steps -lt "$steps" ] && [ ! -e "$out/deadline" ]; do
     next=$((done_steps + every))
     [ $next -gt "$steps" ] && next=$steps
     t_end=$($py -c "print(repr($next * 0.03))")
@@ -105,47 +163,18 @@ full_job=$!
   done
 ) &
 seg_job=$!
+if [ "${SOAK_SECONDS:-0}" -gt 0 ]; then
+  (
+    sleep "$SOAK_SECONDS"
+    touch "$out/deadline"
+    pkill -TERM -f "^$bin run $out/soak.toml" || true
+  ) &
+  deadline_job=$!
+fi
 rc=0
 wait $full_job || { echo "soak: the uninterrupted run failed (see $out/full/run.log)"; rc=1; }
 wait $seg_job || { echo "soak: a restarted segment failed (see $out/restarted/run.log)"; rc=1; }
+[ -n "${deadline_job:-}" ] && kill "$deadline_job" 2> /dev/null || true
 [ $rc -eq 0 ] || exit 1
 
-$py - "$out" "$steps" "$(($(date +%s) - start))" <<'PY' | tee "$out/summary.txt"
-import csv, sys
-out, steps, wall = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
-ok = True
-def table(path):
-    rows = list(csv.reader(open(path)))
-    head = rows[0]
-    drop = head.index("Time(sec)") if "Time(sec)" in head else None
-    return head, [[v for i, v in enumerate(r) if i != drop] for r in rows[1:]]
-for name in ("history.csv", "control.csv"):
-    ha, a = table(f"{out}/full/{name}")
-    hb, b = table(f"{out}/restarted/{name}")
-    same = ha == hb and a == b
-    diff = next((i for i, (x, y) in enumerate(zip(a, b)) if x != y), None)
-    print(f"{name}: {len(a)} rows uninterrupted, {len(b)} restarted: "
-          + ("identical (all columns but Time(sec))" if same else
-             f"DIFFERENT (first differing row {diff}, lengths {len(a)}/{len(b)})"))
-    ok &= same
-rows_full = sum(1 for _ in open(f"{out}/full/history.csv")) - 2
-ok &= rows_full == steps
-rss = list(csv.DictReader(open(f"{out}/full/rss.csv")))
-seg = list(csv.DictReader(open(f"{out}/restarted/segments.csv")))
-if rss:
-    first_seg = int(seg[0]["last_step"]) if seg else 0
-    base = next((r for r in rss if int(r["rows"]) >= first_seg), rss[-1])
-    end = rss[-1]
-    grow = int(end["VmRSS_kB"]) - int(base["VmRSS_kB"])
-    flat = int(end["VmRSS_kB"]) <= 1.05 * int(base["VmRSS_kB"]) + 8192
-    print(f"uninterrupted RSS: {int(base['VmRSS_kB'])/1024:.1f} MiB after {base['rows']} steps, "
-          f"{int(end['VmRSS_kB'])/1024:.1f} MiB after {end['rows']} steps (growth {grow/1024:+.1f} MiB), "
-          f"peak {int(end['VmHWM_kB'])/1024:.1f} MiB: " + ("flat" if flat else "GROWING"))
-    ok &= flat
-if seg:
-    peaks = [int(s["peak_rss_kB"]) for s in seg]
-    print(f"restarted segments: {len(seg)}, peak RSS first {peaks[0]/1024:.1f} MiB, last "
-          f"{peaks[-1]/1024:.1f} MiB, max {max(peaks)/1024:.1f} MiB")
-print(f"wall time {wall} s for both runs in parallel; " + ("PASS" if ok else "FAIL"))
-sys.exit(0 if ok else 1)
-PY
+summary $(($(date +%s) - start))

@@ -1,6 +1,7 @@
 #include "solver/app/outputs.hpp"
 
 #include <fmt/format.h>
+#include <sys/stat.h>
 
 #include <cerrno>
 #include <cstring>
@@ -115,6 +116,11 @@ HistoryWriter::HistoryWriter(const std::filesystem::path& file, const std::strin
   }
   if (!m_fp)
     throw std::runtime_error(file.string() + ": cannot open for writing: " + std::strerror(errno));
+  struct stat st {};
+  if (::fstat(::fileno(m_fp), &st) == 0) {
+    m_dev = static_cast<std::uint64_t>(st.st_dev);
+    m_ino = static_cast<std::uint64_t>(st.st_ino);
+  }
 }
 
 HistoryWriter::~HistoryWriter() {
@@ -132,6 +138,12 @@ void HistoryWriter::write_row(const OutputRegistry& reg) {
 }
 
 void HistoryWriter::write_line(std::string line) {
+  struct stat st {};
+  if (::stat(m_file.c_str(), &st) != 0 || static_cast<std::uint64_t>(st.st_ino) != m_ino ||
+      static_cast<std::uint64_t>(st.st_dev) != m_dev)
+    throw std::runtime_error(m_file.string() +
+                             ": deleted or replaced while the run was writing it; stopping (rows "
+                             "written from here on would be lost)");
   line += '\n';
   // One write call per row, then flush: a killed process leaves whole rows (or a torn last
   // row, which the restart reader drops).

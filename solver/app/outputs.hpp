@@ -6,6 +6,7 @@
 /// which compare history columns by name. Headers follow SU2 where the quantity is shared
 /// ("Time_Iter", "Cur_Time", "CL", "CD", "CMz", "rms[Rho]", ..., "Linear_Solver_Iterations",
 /// "Time(sec)"); ours are lower_snake_case.
+#include <cstdint>
 #include <cstdio>
 #include <filesystem>
 #include <map>
@@ -59,12 +60,15 @@ class HistoryWriter {
 
   /// Append the registry's current values as one row (full precision) and flush.
   void write_row(const OutputRegistry& reg);
-  /// Append one preformatted row (without the newline) and flush.
+  /// Append one preformatted row (without the newline) and flush. Throws std::runtime_error
+  /// naming the file when the write fails (disk full, ...) or when the file was deleted or
+  /// replaced since it was opened (rows written to it would be lost).
   void write_line(std::string line);
 
  private:
   std::filesystem::path m_file;
   std::FILE* m_fp = nullptr;
+  std::uint64_t m_dev = 0, m_ino = 0;  ///< identity of the open file (deleted/replaced check)
 };
 
 /// Reads a CSV written by HistoryWriter: header and rows (tests, restart, regression).

@@ -43,6 +43,8 @@ class Gmres {
   /// Throws std::invalid_argument for restart < 1, max_iterations < 1 or negative tolerances.
   explicit Gmres(GmresOptions options = {});
   const GmresOptions& options() const { return m_opt; }
+  /// Relative tolerance of the following solves (the forcing term of an inexact Newton).
+  void set_relative_tolerance(double rel_tol) { m_opt.rel_tol = rel_tol; }
 
   /// Solve A x = b with n unknowns. `x` holds the initial guess on entry and the solution
   /// on exit. `M` (may be null = identity) must already be factorized; M->solve is applied

@@ -20,10 +20,14 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.max_iterations = 30;
   d.gmres_restart = 60;
   d.gmres_max_iterations = 120;
-  // GMRES to 1e-4: the first Newton iterate of a step then usually meets the 3-order stop rule
-  // alone. Measured on the quick PCACi case, 50 steps from the developed flow: 50 Newton
-  // iterations and 703 GMRES iterations in 29 s, against 104 and 1290 in 52 s with 1e-3.
+  // Forcing term between 1e-4 (near the stop rule: the first Newton iterate of a developed step
+  // then usually meets the 3-order rule alone) and 1e-3 (far from it: the impulsive start).
+  // Measured on the quick PCACi case, 50 steps from the developed flow: fixed 1e-4 took 50
+  // Newton and 703 GMRES iterations in 29 s, fixed 1e-3 104 and 1290 in 52 s; the first step of
+  // the impulsive start took 26 Newton / 1242 GMRES / 30 factorizations with fixed 1e-4 against
+  // 9 / 285 / 4 with fixed 1e-3 (docs/time-and-ale.md).
   d.gmres_tolerance = 1e-4;
+  d.gmres_tolerance_max = 1e-3;
   d.line_search = 4;
   d.refactor_interval = 50;
   return d;
@@ -82,7 +86,13 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
       static_cast<int>(s.integer("gmres_max_iterations", d.gmres_max_iterations,
                                  Range::closed(1, 100000), "GMRES iterations per linear solve"));
   o.gmres_tolerance = s.number("gmres_tolerance", d.gmres_tolerance, Range::open(0.0, 1.0),
-                               "GMRES relative residual tolerance (inexact Newton forcing term)");
+                               "GMRES relative residual tolerance (inexact Newton forcing term); "
+                               "with gmres_tolerance_max > 0 the tightest one");
+  o.gmres_tolerance_max = s.number(
+      "gmres_tolerance_max", d.gmres_tolerance_max, core::Range::closed(0.0, 0.5),
+      "loosest forcing term, 0 = fixed gmres_tolerance; otherwise each GMRES solve uses "
+      "clamp(0.1 target / rms[Rho], gmres_tolerance, gmres_tolerance_max) with target the "
+      "residual of the stop rule: loose far from it, tight on the iterate that should meet it");
   o.refactor_cfl_ratio =
       s.number("refactor_cfl_ratio", d.refactor_cfl_ratio, Range::at_least(1.0),
                "refactor the preconditioner when the CFL changed by more than this factor");
@@ -101,6 +111,12 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
            "cfl_min = " + std::to_string(o.cfl_min) +
                " exceeds cfl_max = " + std::to_string(o.cfl_max),
            "cfl_min <= cfl_max");
+  }
+  if (o.gmres_tolerance_max > 0.0 && o.gmres_tolerance_max < o.gmres_tolerance) {
+    s.fail("gmres_tolerance_max",
+           "gmres_tolerance_max = " + std::to_string(o.gmres_tolerance_max) +
+               " is below gmres_tolerance = " + std::to_string(o.gmres_tolerance),
+           "0, or gmres_tolerance <= gmres_tolerance_max <= 0.5");
   }
   if (o.cfl_initial < o.cfl_min || o.cfl_initial > o.cfl_max) {
     s.fail("cfl_initial",
@@ -158,6 +174,12 @@ linalg::GmresOptions gmres_options(const SteadyOptions& o) {
   g.rel_tol = o.gmres_tolerance;
   g.abs_tol = 0.0;
   return g;
+}
+
+/// The forcing term of this linear solve (SteadyOptions::gmres_tolerance_max).
+double forcing_term(const SteadyOptions& o, double norm, double target) {
+  if (o.gmres_tolerance_max <= 0.0 || !(norm > 0.0)) return o.gmres_tolerance;
+  return std::clamp(0.1 * target / norm, o.gmres_tolerance, o.gmres_tolerance_max);
 }
 
 bool all_finite(const Eigen::VectorXd& v) {
@@ -318,6 +340,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
   res.history.push_back(rec);
   if (monitor) monitor(rec);
 
+  const auto target = [&] { return std::max(factor * reference(), m_opt.residual_floor); };
   const auto done = [&] { return norm <= factor * reference() || norm <= m_opt.residual_floor; };
 
   if (!m_opt.reuse_across_steps) m_hist = RefactorHistory{};
@@ -389,6 +412,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
       ScaledPreconditioner prec(*m_prec, m_scale);
       m_rhs = -F.cwiseQuotient(m_scale);
       m_dU.setZero();
+      m_gmres.set_relative_tolerance(forcing_term(m_opt, norm, target()));
       const linalg::GmresResult g = m_gmres.solve(n, op, &prec, m_rhs.data(), m_dU.data());
       m_dU.array() *= m_scale.array();
       lin_its = g.iterations;

@@ -110,9 +110,13 @@ struct SteadyOptions {
   int gmres_restart = 30;                 ///< Krylov dimension per GMRES cycle
   int gmres_max_iterations = 100;         ///< inner iterations per linear solve
   double gmres_tolerance = 1e-3;          ///< GMRES relative tolerance (forcing term)
-  double refactor_cfl_ratio = 2.0;        ///< refactor when CFL changed by more than this factor
-  int refactor_interval = 5;              ///< refactor at least every this many steps
-  int refactor_gmres_iterations = 25;     ///< refactor after a solve needing more iterations
+  /// Loosest forcing term (0: fixed gmres_tolerance). Otherwise each linear solve asks for
+  /// eta = clamp(0.1 target / rms[Rho], gmres_tolerance, gmres_tolerance_max), target being the
+  /// stop rule's residual: loose far from it, tight on the iterate that should meet it.
+  double gmres_tolerance_max = 0.0;
+  double refactor_cfl_ratio = 2.0;     ///< refactor when CFL changed by more than this factor
+  int refactor_interval = 5;           ///< refactor at least every this many steps
+  int refactor_gmres_iterations = 25;  ///< refactor after a solve needing more iterations
   /// Keep the factorization and the policy history from one solve() to the next (time steps);
   /// a change of the time-term diagonal (dt, BDF order) then forces a refactorization.
   bool reuse_across_steps = false;

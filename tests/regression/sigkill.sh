@@ -30,7 +30,7 @@ for f in ("history.csv", "control.csv"):
     whole = [r for r in rows[1:] if len(r) == n]
     assert len(rows) - 1 - len(whole) <= 1, f"{f}: more than one torn row"
     assert whole, f"{f}: no complete row"
-    text = {rows[0].index("qp_status")} if "qp_status" in rows[0] else set()
+    text = {rows[0].index(c) for c in ("qp_status", "event") if c in rows[0]}
     for r in whole: [float(x) for i, x in enumerate(r) if i not in text]
 for x in d.glob("*.xmf"):
     root = ET.parse(x).getroot()

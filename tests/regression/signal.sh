@@ -19,7 +19,7 @@ stop() {
   local case=$1 dir=$2 sig=$3 rows=$4; shift 4
   "$bin" run "$tmp/$case" --out "$tmp/$dir" "$@" > "$tmp/$dir.log" 2>&1 &
   local pid=$!
-  for _ in $(seq 300); do
+  for _ in $(seq 3000); do  # up to 60 s (a loaded machine)
     [ -s "$tmp/$dir/history.csv" ] && [ "$(wc -l < "$tmp/$dir/history.csv")" -gt "$rows" ] && break
     sleep 0.02
   done

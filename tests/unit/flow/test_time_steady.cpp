@@ -563,6 +563,13 @@ TEST(TimeSteadyConfig, ParsesDefaultsValuesAndRejectsBadInput) {
   EXPECT_NE(msg.find("cfl_min <= cfl_initial <= cfl_max"), std::string::npos) << msg;
   msg = parse_error("[steady]\norders = -1\n");
   EXPECT_NE(msg.find("steady.orders: value -1 is out of range"), std::string::npos) << msg;
+  msg = parse_error("[steady]\ngmres_tolerance = 1e-3\ngmres_tolerance_max = 1e-4\n");
+  EXPECT_NE(msg.find("steady.gmres_tolerance_max"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("gmres_tolerance <= gmres_tolerance_max"), std::string::npos) << msg;
+  // Defaults: fixed forcing term for steady solves, 1e-4 .. 1e-3 inside time steps.
+  EXPECT_EQ(flow::SteadyOptions{}.gmres_tolerance_max, 0.0);
+  EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().gmres_tolerance, 1e-4);
+  EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().gmres_tolerance_max, 1e-3);
 }
 
 TEST(TimeSteady, ResidualNamesFollowSu2) {
