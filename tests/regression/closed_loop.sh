@@ -9,12 +9,8 @@
 #  3. A restart whose [control] section changed is refused (exit 2, naming the file).
 #  4. [initial] from_case: the runner produces the open-channel flow first (a sibling run
 #     directory), starts at t = 0 from its final state, and reuses it the second time.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/channel_loop.toml" "$tmp/loop.toml"
-fail() { echo "FAIL: $*"; exit 1; }
 run() { local log=$1; shift; "$bin" run "$@" > "$log" 2>&1 || { tail -5 "$log"; fail "run $*"; }; }
 run "$tmp/full.log" "$tmp/loop.toml" --out "$tmp/full" --set output.newton_log=true
 run "$tmp/p1.log" "$tmp/loop.toml" --out "$tmp/part" --set time.t_end=0.36

@@ -4,12 +4,8 @@
 # samples. The run completes (exit 0, one history row per step); each failed sample is recorded
 # in control.csv (qp_status = max_iterations, event "... input held") and the input holds: the
 # next sample's u equals this one's, always within [u_min, u_max].
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/channel_loop.toml" "$tmp/loop.toml"
-fail() { echo "FAIL: $*"; exit 1; }
 "$bin" run "$tmp/loop.toml" --out "$tmp/r" --set control.qp_max_iterations=1 > "$tmp/log" 2>&1 \
   || { tail -5 "$tmp/log"; fail "the run stopped (exit $?)"; }
 /usr/bin/python3 - "$tmp/r" <<'PY' || exit 1

@@ -5,12 +5,8 @@
 # (failed.xmf + HDF5) with the residual, an admissibility flag and the worst cell marked.
 # The failure is forced: Newton may take one iteration per step but must drop the residual by
 # ten orders, which no step can.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" "$tmp/"
-fail() { echo "FAIL: $*"; exit 1; }
 "$bin" run "$tmp/square_unsteady.toml" --out "$tmp/run" --set time.newton.max_iterations=1 \
   --set time.newton.orders=10 --set time.max_halvings=1 > "$tmp/log" 2>&1
 rc=$?

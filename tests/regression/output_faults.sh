@@ -8,12 +8,8 @@
 #  4. disk full (the file-size limit, ulimit -f, with SIGXFSZ ignored so that writes fail with
 #     EFBIG): it stops with an error naming the file that could not be written (exit 3); the last
 #     complete checkpoint stays valid and restarts.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" "$tmp/"
-fail() { echo "FAIL: $*"; exit 1; }
 case=$tmp/square_unsteady.toml
 # restartable DIR: the checkpoint in DIR continues the run to its end.
 restartable() {

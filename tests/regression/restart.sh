@@ -4,12 +4,8 @@
 # Exact when the restart step is a multiple of output.checkpoint_every: there the uninterrupted run
 # also dropped its factorization (docs/time-and-ale.md).
 # Also: a checkpoint of another mesh is refused with exit 2 and a message naming the file.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" "$tmp/"
-fail() { echo "FAIL: $*"; exit 1; }
 "$bin" run "$tmp/square_unsteady.toml" --out "$tmp/full" > "$tmp/full.log" 2>&1 || { tail -5 "$tmp/full.log"; fail "full run"; }
 "$bin" run "$tmp/square_unsteady.toml" --out "$tmp/part" --set time.t_end=0.2 > "$tmp/p1.log" 2>&1 || { tail -5 "$tmp/p1.log"; fail "first half"; }
 cp "$tmp/part/checkpoint.h5" "$tmp/half.h5"

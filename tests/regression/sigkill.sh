@@ -3,12 +3,8 @@
 # steps, checkpoint every 4) leaves every output readable: history.csv and control.csv hold whole
 # rows (a torn last row at most), the field series' XDMF and HDF5 files open, and checkpoint.h5
 # continues the run (--restart) to the end with one row per step and per sample.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/channel_loop.toml" "$tmp/loop.toml"
-fail() { echo "FAIL: $*"; exit 1; }
 opts=(--set output.fields=true --set output.fields_every=2 --set output.checkpoint_every=4)
 "$bin" run "$tmp/loop.toml" --out "$tmp/r" "${opts[@]}" > "$tmp/run.log" 2>&1 &
 pid=$!

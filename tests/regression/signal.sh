@@ -5,13 +5,9 @@
 # closed loop (tests/data/channel_loop.toml, SIGTERM): there control.csv has whole rows too and,
 # after the restart, one row per sample k = 0..12 with u within [u_min, u_max], the history one
 # row per step.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
+source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" \
   "$src/tests/data/channel_loop.toml" "$tmp/"
-fail() { echo "FAIL: $*"; exit 1; }
 
 # stop CASE DIR SIGNAL ROWS [run options]: start a run, send SIGNAL once the history has ROWS
 # rows, and check the clean stop.
