@@ -126,7 +126,8 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
     why = e.what();
   }
   if (!ok) {
-    record_failure(dt, why);
+    // Kept cheaply here (a halving may still succeed); diagnose_failure evaluates it.
+    m_failure = FailedAttempt{m_lv.time + dt, dt, m_U, m_mesh.nodes, {}, -1, why};
     if (motion) set_mesh(m_lv.x);  // back to the last good geometry
     return false;
   }
@@ -142,22 +143,19 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
   return true;
 }
 
-void BdfIntegrator::record_failure(double dt, std::string& why) {
-  FailedAttempt f;
-  f.time = m_lv.time + dt;
-  f.dt = dt;
-  f.U = m_U;
-  f.x = m_mesh.nodes;
-  f.reason = why;
+void BdfIntegrator::diagnose_failure(std::string& why) {
+  if (!m_failure) return;
+  FailedAttempt& f = *m_failure;
   const int nc = m_fv.n_cells(), nv = m_fv.n_var();
+  // Evaluate on the geometry of the failed attempt (its time term is still m_term).
+  const bool moved = f.x != m_mesh.nodes;
+  if (moved) set_mesh(f.x);
   int bad = -1;
-  if (!m_fv.admissible(m_U, &bad) && bad >= 0) {
-    f.worst_cell = bad;
-  }
+  if (!m_fv.admissible(f.U, &bad) && bad >= 0) f.worst_cell = bad;
   try {
     Eigen::VectorXd R;
-    m_fv.residual(m_U, R);
-    R.array() += m_term.diag.array() * m_U.array();
+    m_fv.residual(f.U, R);
+    R.array() += m_term.diag.array() * f.U.array();
     R += m_term.rhs;
     f.residual = std::move(R);
   } catch (const std::exception&) {
@@ -178,7 +176,8 @@ void BdfIntegrator::record_failure(double dt, std::string& why) {
       why += fmt::format("; largest density residual ({:.3g} per unit area) at {}", worst,
                          m_fv.describe_cell(f.worst_cell));
   }
-  m_failure = std::move(f);
+  f.reason = why;
+  if (moved) set_mesh(m_lv.x);  // back to the last good geometry
 }
 
 void BdfIntegrator::show_failure() {
@@ -197,11 +196,13 @@ BdfStepReport BdfIntegrator::step(double dt, const MotionFunction& motion) {
     if (depth >= m_opt.max_halvings) return false;
     return advance(0.5 * h, depth + 1) && advance(0.5 * h, depth + 1);
   };
-  if (!advance(dt, 0))
+  if (!advance(dt, 0)) {
+    diagnose_failure(why);
     throw BdfStepError(
         fmt::format("time step from t = {:.6g} (dt = {:.3g}) failed after {} halvings; the state "
                     "is kept at t = {:.6g}; last reason: {}",
                     t_start, dt, m_opt.max_halvings, m_lv.time, why));
+  }
   ++m_lv.step;
   return rep;
 }

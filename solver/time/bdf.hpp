@@ -122,9 +122,9 @@ class BdfIntegrator {
   /// One attempt of a single step; false on failure (levels unchanged).
   bool attempt(double dt, const MotionFunction& motion, BdfStepReport& rep, std::string& why);
   void set_mesh(const std::vector<mesh::Vec2>& x);
-  /// Keep the failed attempt (state, geometry, residual, worst cell); appends the worst cell
-  /// to `why` when the reason does not name one.
-  void record_failure(double dt, std::string& why);
+  /// After the last halving failed: the residual and the worst cell of the kept failed
+  /// attempt (evaluated on its geometry); appends the worst cell to `why`.
+  void diagnose_failure(std::string& why);
 
   FiniteVolume& m_fv;
   mesh::Mesh2D& m_mesh;
