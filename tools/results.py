@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """Closed-loop results of bleedfoil runs: a Markdown table per controller and a comparison figure.
 
-usage: tools/results.py RUN_DIR [RUN_DIR ...] [--out PNG] [--last T]
+usage: tools/results.py RUN_DIR [RUN_DIR ...] [--out PNG] [--last T] [--figures DIR]
 
 Reads RUN_DIR/control.csv (one row per controller sample) and RUN_DIR/case.toml (the controller
 type). The requested change is dr = r - y at the first sample with a setpoint (start_time).
@@ -15,6 +15,12 @@ Figures per run:
     shorter run);
   - effort: total variation sum |u_{k+1} - u_k| and the largest u;
   - input limits: whether 0 <= u <= 0.5 held at every sample.
+--out writes one figure comparing all runs (y with r, e, u, lambda). --figures DIR writes the
+study's Figures 4-6, one per controller, from the first run of each type:
+  DIR/fig4-pi.png     PI: y with the setpoint, u, e;
+  DIR/fig5-pcac.png   PCAC: y with the setpoint, e against PI's, u, the numerator coefficients
+                      G_0..G_n, the denominator coefficients F_1..F_n, lambda;
+  DIR/fig6-pcaci.png  PCACi: the same as Figure 5, plus the three errors together.
 """
 import argparse
 import csv
@@ -30,12 +36,14 @@ def load(d):
     with open(Path(d) / "control.csv", newline="") as f:
         rows = list(csv.DictReader(f))
     col = lambda k: np.array([float(r[k]) for r in rows])
+    names = [k for k in (rows[0].keys() if rows else []) if k.startswith("theta_")]
+    theta = np.array([[float(r[k]) for k in names] for r in rows]) if names else np.zeros((len(rows), 0))
     kind = "?"
     case = Path(d) / "case.toml"
     if case.exists():
         with open(case, "rb") as f:
             kind = tomllib.load(f).get("control", {}).get("type", kind)
-    return kind, col("t"), col("r"), col("y"), col("u"), col("lambda")
+    return kind, col("t"), col("r"), col("y"), col("u"), col("lambda"), theta
 
 
 def metrics(t, r, y, u, last):
@@ -70,12 +78,13 @@ def main() -> int:
     ap.add_argument("runs", nargs="+")
     ap.add_argument("--out")
     ap.add_argument("--last", type=float, default=10.0)
+    ap.add_argument("--figures", help="directory for Figures 4-6 (one per controller)")
     a = ap.parse_args()
     data = [(d, *load(d)) for d in a.runs]
     print("| run | controller | t_end | dr | settle (+-10 %) | overshoot | peak e after band | "
           "steady error (last) | sum abs du | max u | 0 <= u <= 0.5 |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
-    for d, kind, t, r, y, u, lam in data:
+    for d, kind, t, r, y, u, lam, _ in data:
         m = metrics(t, r, y, u, a.last)
         settle = f"{m['settle']:.2f}" if m["settle"] is not None else "-"
         print(f"| {Path(d).name} | {kind} | {m['end']:.2f} | {m['dr']:+.4f} | {settle} | "
@@ -88,7 +97,7 @@ def main() -> int:
         import matplotlib.pyplot as plt
 
         fig, ax = plt.subplots(4, 1, sharex=True, figsize=(8, 9))
-        for d, kind, t, r, y, u, lam in data:
+        for d, kind, t, r, y, u, lam, _ in data:
             (line,) = ax[0].plot(t, y, label=f"{kind} ({Path(d).name})")
             ax[0].plot(t, r, "--", color=line.get_color(), lw=0.8)
             ax[1].plot(t, r - y, color=line.get_color())
@@ -103,7 +112,74 @@ def main() -> int:
         fig.tight_layout()
         fig.savefig(a.out, dpi=110)
         print(f"\nwrote {a.out}")
+    if a.figures:
+        study_figures(data, Path(a.figures))
     return 0
+
+
+def study_figures(data, out):
+    """Figures 4-6 of the study: one per controller type, from the first run of each."""
+    import matplotlib
+
+    matplotlib.use("Agg")
+    import matplotlib.pyplot as plt
+
+    out.mkdir(parents=True, exist_ok=True)
+    first = {}
+    for run in data:
+        first.setdefault(run[1], run)
+    pi = first.get("pi")
+    for number, kind in ((4, "pi"), (5, "pcac"), (6, "pcaci")):
+        run = first.get(kind)
+        if run is None:
+            print(f"no {kind} run given: Figure {number} not written")
+            continue
+        d, _, t, r, y, u, lam, theta = run
+        adaptive = kind != "pi"
+        panels = 3 if not adaptive else (7 if kind == "pcaci" else 6)
+        fig, ax = plt.subplots(panels, 1, sharex=True, figsize=(8, 1.9 * panels + 0.6))
+        ax[0].plot(t, y, label="y")
+        ax[0].plot(t, r, "--", color="k", lw=0.8, label="r")
+        ax[0].set_ylabel("sensor p")
+        ax[0].legend(fontsize=8)
+        ax[1].plot(t, r - y, label=kind)
+        if adaptive and pi is not None:
+            ax[1].plot(pi[2], pi[3] - pi[4], lw=0.8, label="pi")
+            ax[1].legend(fontsize=8)
+        on = np.isfinite(r)
+        band = 0.1 * abs(r[on][0] - y[on][0]) if on.any() else 0.0
+        for b in (band, -band):
+            ax[1].axhline(b, color="0.6", lw=0.6, ls=":")
+        ax[1].set_ylabel("e = r - y (+-10 % dotted)")
+        ax[2].plot(t, u)
+        ax[2].set_ylim(-0.02, 0.52)
+        ax[2].set_ylabel("u")
+        if adaptive:
+            n = (theta.shape[1] - 1) // 2  # theta = [F_1..F_n, G_0..G_n]
+            for j in range(n + 1):
+                ax[3].plot(t, theta[:, n + j], lw=0.9, label=f"G_{j}")
+            ax[3].set_ylabel("numerator")
+            ax[3].legend(fontsize=7, ncol=n + 1)
+            for j in range(n):
+                ax[4].plot(t, theta[:, j], lw=0.9, label=f"F_{j + 1}")
+            ax[4].set_ylabel("denominator")
+            ax[4].legend(fontsize=7, ncol=n)
+            ax[5].plot(t, lam)
+            ax[5].set_ylabel("lambda")
+        if kind == "pcaci":
+            for other in ("pi", "pcac", "pcaci"):
+                if other in first:
+                    o = first[other]
+                    ax[6].plot(o[2], o[3] - o[4], lw=0.9, label=other)
+            ax[6].set_ylabel("e")
+            ax[6].legend(fontsize=8)
+        ax[-1].set_xlabel("t")
+        ax[0].set_title(f"Figure {number}: {kind} ({Path(d).name})", fontsize=10)
+        fig.tight_layout()
+        path = out / f"fig{number}-{kind}.png"
+        fig.savefig(path, dpi=100)
+        plt.close(fig)
+        print(f"wrote {path}")
 
 
 if __name__ == "__main__":
