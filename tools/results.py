@@ -18,9 +18,9 @@ Figures per run:
 --out writes one figure comparing all runs (y with r, e, u, lambda). --figures DIR writes the
 study's Figures 4-6, one per controller, from the first run of each type:
   DIR/fig4-pi.png     PI: y with the setpoint, u, e;
-  DIR/fig5-pcac.png   PCAC: y with the setpoint, e against PI's, u, the numerator coefficients
+  DIR/fig5-pcac.png   PCAC: y with the setpoint, e with PI's, u, the numerator coefficients
                       G_0..G_n, the denominator coefficients F_1..F_n, lambda;
-  DIR/fig6-pcaci.png  PCACi: the same as Figure 5, plus the three errors together.
+  DIR/fig6-pcaci.png  PCACi: as Figure 5, with the errors of all three together in (b).
 """
 import argparse
 import csv
@@ -118,7 +118,12 @@ def main() -> int:
 
 
 def study_figures(data, out):
-    """Figures 4-6 of the study: one per controller type, from the first run of each."""
+    """Figures 4-6 of the study, panel for panel, one per controller type (first run of each).
+
+    Fig. 4 (PI): (a) y and r, (b) u, (c) e.  Fig. 5 (PCAC) and Fig. 6 (PCACi): (a) y and r,
+    (b) e with PI's (Fig. 6: with PI's and PCAC's), (c) u, (d) numerator G_0..G_n,
+    (e) denominator F_1..F_n, (f) lambda. A green line marks the start of control.
+    """
     import matplotlib
 
     matplotlib.use("Agg")
@@ -128,7 +133,6 @@ def study_figures(data, out):
     first = {}
     for run in data:
         first.setdefault(run[1], run)
-    pi = first.get("pi")
     for number, kind in ((4, "pi"), (5, "pcac"), (6, "pcaci")):
         run = first.get(kind)
         if run is None:
@@ -136,45 +140,45 @@ def study_figures(data, out):
             continue
         d, _, t, r, y, u, lam, theta = run
         adaptive = kind != "pi"
-        panels = 3 if not adaptive else (7 if kind == "pcaci" else 6)
-        fig, ax = plt.subplots(panels, 1, sharex=True, figsize=(8, 1.9 * panels + 0.6))
+        panels = 6 if adaptive else 3
+        fig, ax = plt.subplots(panels, 1, sharex=True, figsize=(8, 1.8 * panels + 0.6))
+        on = np.isfinite(r)
+        t0 = t[on][0] if on.any() else t[0]
+        band = 0.1 * abs(r[on][0] - y[on][0]) if on.any() else 0.0
         ax[0].plot(t, y, label="y")
         ax[0].plot(t, r, "--", color="k", lw=0.8, label="r")
-        ax[0].set_ylabel("sensor p")
+        ax[0].set_ylabel("(a) sensor p")
         ax[0].legend(fontsize=8)
-        ax[1].plot(t, r - y, label=kind)
-        if adaptive and pi is not None:
-            ax[1].plot(pi[2], pi[3] - pi[4], lw=0.8, label="pi")
-            ax[1].legend(fontsize=8)
-        on = np.isfinite(r)
-        band = 0.1 * abs(r[on][0] - y[on][0]) if on.any() else 0.0
+        ie, iu = (2, 1) if not adaptive else (1, 2)
+        others = {"pi": [], "pcac": ["pi"], "pcaci": ["pi", "pcac"]}[kind]
+        ax[ie].plot(t, r - y, label=kind)
+        for o in others:
+            if o in first:
+                ax[ie].plot(first[o][2], first[o][3] - first[o][4], lw=0.8, label=o)
         for b in (band, -band):
-            ax[1].axhline(b, color="0.6", lw=0.6, ls=":")
-        ax[1].set_ylabel("e = r - y (+-10 % dotted)")
-        ax[2].plot(t, u)
-        ax[2].set_ylim(-0.02, 0.52)
-        ax[2].set_ylabel("u")
+            ax[ie].axhline(b, color="0.6", lw=0.6, ls=":")
+        ax[ie].set_ylabel(f"({'abc'[ie]}) e = r - y")
+        ax[ie].legend(fontsize=8)
+        ax[iu].plot(t, u)
+        ax[iu].set_ylim(-0.02, 0.52)
+        ax[iu].set_ylabel(f"({'abc'[iu]}) u")
         if adaptive:
             n = (theta.shape[1] - 1) // 2  # theta = [F_1..F_n, G_0..G_n]
             for j in range(n + 1):
                 ax[3].plot(t, theta[:, n + j], lw=0.9, label=f"G_{j}")
-            ax[3].set_ylabel("numerator")
+            ax[3].set_ylabel("(d) numerator")
             ax[3].legend(fontsize=7, ncol=n + 1)
             for j in range(n):
                 ax[4].plot(t, theta[:, j], lw=0.9, label=f"F_{j + 1}")
-            ax[4].set_ylabel("denominator")
+            ax[4].set_ylabel("(e) denominator")
             ax[4].legend(fontsize=7, ncol=n)
             ax[5].plot(t, lam)
-            ax[5].set_ylabel("lambda")
-        if kind == "pcaci":
-            for other in ("pi", "pcac", "pcaci"):
-                if other in first:
-                    o = first[other]
-                    ax[6].plot(o[2], o[3] - o[4], lw=0.9, label=other)
-            ax[6].set_ylabel("e")
-            ax[6].legend(fontsize=8)
+            ax[5].set_ylabel("(f) lambda")
+        for a_ in ax:
+            a_.axvline(t0, color="tab:green", lw=0.8)
         ax[-1].set_xlabel("t")
-        ax[0].set_title(f"Figure {number}: {kind} ({Path(d).name})", fontsize=10)
+        ax[0].set_title(f"Figure {number}: {kind} ({Path(d).name}); the +-10 % band dotted",
+                        fontsize=10)
         fig.tight_layout()
         path = out / f"fig{number}-{kind}.png"
         fig.savefig(path, dpi=100)
