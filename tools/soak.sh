@@ -18,7 +18,8 @@
 # A partial comparison says so and how many steps it covers.
 # The two runs go in parallel (one core each, OMP_NUM_THREADS=1). The initial flow is
 # runs/naca4412-bleed-quick-open/checkpoint.h5, produced first when it is missing.
-# Results: OUT/summary.txt; exit 0 when both checks hold.
+# Results: OUT/summary.txt; exit 0 when both checks hold, 1 when a check fails or a run fails (the
+# steps both runs reached are still compared and reported).
 set -euo pipefail
 here=$(cd "$(dirname "$0")/.." && pwd)
 compare_only=0
@@ -175,6 +176,11 @@ rc=0
 wait $full_job || { echo "soak: the uninterrupted run failed (see $out/full/run.log)"; rc=1; }
 wait $seg_job || { echo "soak: a restarted segment failed (see $out/restarted/run.log)"; rc=1; }
 [ -n "${deadline_job:-}" ] && kill "$deadline_job" 2> /dev/null || true
-[ $rc -eq 0 ] || exit 1
+if [ $rc -ne 0 ]; then
+  # Still compare what both runs wrote before the failure (the figures say how far they agree).
+  echo "soak: FAIL (a run failed); comparing the steps both reached:"
+  summary $(($(date +%s) - start)) || true
+  exit 1
+fi
 
 summary $(($(date +%s) - start))
