@@ -6,11 +6,12 @@
 // same spatial discretization (mesh, motion x(X, t), second-order fluxes) is advanced to the
 // same end time with dt, dt/2, dt/4, dt/8. Differences between successive solutions,
 // d_k = max over cells and equations of |U(dt_k) - U(dt_k / 2)| / |U_inf| (each equation
-// scaled by its free-stream magnitude, the x-momentum's by |rho u_inf| = 1), remove the spatial error exactly, and the observed order is
-// log2(d_k / d_{k+1}); asymptotically it is the order of the time integrator on this moving
-// mesh (BDF2 with a BDF1 first step, whose O(dt^2) local error keeps the global order 2). The
-// issue asks for >= 1.9. The error against the exact vortex is reported too: it is dominated by
-// the spatial error of the 32 x 32 mesh, and shows that the solution is the vortex.
+// scaled by its free-stream magnitude, the x-momentum's by |rho u_inf| = 1), remove the spatial
+// error exactly, and the observed order is log2(d_k / d_{k+1}); asymptotically it is the order of
+// the time integrator on this moving mesh (BDF2 with a BDF1 first step, whose O(dt^2) local error
+// keeps the global order 2). The issue asks for >= 1.9. The error against the exact vortex is
+// reported too: it is dominated by the spatial error of the 32 x 32 mesh, and shows that the
+// solution is the vortex.
 //
 // Newton is converged to 1e-12 relative (1e-13 floor), far below the smallest difference
 // (~1e-6), so the algebraic error does not enter the ratios.
@@ -31,9 +32,9 @@ namespace {
 constexpr double kGamma = 1.4;
 constexpr double kMach = 0.2;
 constexpr double kAlphaDeg = 15.0;
-constexpr double kRadius = 0.15;    // vortex radius R
-constexpr double kStrength = 0.3;   // peak swirl speed / c_inf at r = R
-constexpr double kT = 0.2;          // end time
+constexpr double kRadius = 0.15;   // vortex radius R
+constexpr double kStrength = 0.3;  // peak swirl speed / c_inf at r = R
+constexpr double kT = 0.2;         // end time
 const mesh::Vec2 kCentre0(-0.2, -0.1);
 
 /// Primitive state (rho, u, v, p) of the isentropic vortex at (x, y) and time t: a steady vortex
@@ -55,9 +56,9 @@ std::array<double, 4> vortex(double x, double y, double t) {
 }
 
 struct VortexRun {
-  Eigen::VectorXd U;        // conservative state at kT
-  Eigen::VectorXd scale;    // per-equation free-stream magnitude
-  double exact_error = 0;   // L2 (area-weighted) density error against the vortex at kT
+  Eigen::VectorXd U;       // conservative state at kT
+  Eigen::VectorXd scale;   // per-equation free-stream magnitude
+  double exact_error = 0;  // L2 (area-weighted) density error against the vortex at kT
   long newton = 0;
 };
 
@@ -105,7 +106,8 @@ VortexRun advance(int n_steps) {
   EXPECT_NEAR(integ.time(), kT, 1e-12);
   run.U = integ.state();
   const Eigen::VectorXd Uinf = fv.freestream_field().head(nv);
-  run.scale = Uinf.cwiseAbs().cwiseMax(1.0);  // rho_inf = 1, rho u_inf, rho v_inf (at least 1), rho E_inf
+  run.scale =
+      Uinf.cwiseAbs().cwiseMax(1.0);  // rho_inf = 1, rho u_inf, rho v_inf (at least 1), rho E_inf
   double e2 = 0, area = 0;
   for (int c = 0; c < m.n_cells(); ++c) {
     const auto w = vortex(m.cell_centroid[c].x(), m.cell_centroid[c].y(), kT);
@@ -123,8 +125,7 @@ TEST(TimeOrder, Bdf2IsSecondOrderOnAMovingMeshWithAnIsentropicVortex) {
   std::vector<VortexRun> runs;
   for (int n : steps) runs.push_back(advance(n));
   std::vector<double> d;
-  for (std::size_t k = 0; k + 1 < runs.size(); ++k)
-  {
+  for (std::size_t k = 0; k + 1 < runs.size(); ++k) {
     const Eigen::VectorXd diff = runs[k].U - runs[k + 1].U;
     double worst = 0;
     const int nv = static_cast<int>(runs[k].scale.size());
