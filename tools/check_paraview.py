@@ -111,6 +111,7 @@ def check_file(xmf, fails):
                 where, f"ParaView offers times {pv_times}, the file has {written}")
     first_xy = last_xy = None
     n_checked_arrays = 0
+    mixed_types = {}  # topology reference -> expected VTK cell types
     for s in steps:
         here = f"{where} {s['name']} (t = {s['time']:g})"
         # The reader's own output in this builtin session (servermanager.Fetch returned an empty
@@ -133,8 +134,12 @@ def check_file(xmf, fails):
         last_xy = xy
         vtk_types = np.array([data.GetCellType(i) for i in range(data.GetNumberOfCells())])
         if s["topology_type"] == "Mixed":
-            codes = decode_mixed(read_item(xmf_dir, s["topology"]))
-            expected = np.where(codes == XDMF_TRIANGLE, VTK_TRIANGLE, VTK_QUAD)
+            # The steps share one topology dataset: decode it once.
+            ref = s["topology"].text.strip()
+            if ref not in mixed_types:
+                codes = decode_mixed(read_item(xmf_dir, s["topology"]))
+                mixed_types[ref] = np.where(codes == XDMF_TRIANGLE, VTK_TRIANGLE, VTK_QUAD)
+            expected = mixed_types[ref]
         else:
             # two-node Polylines: VTK_POLY_LINE cells of two points (or VTK_LINE)
             vtk_types = np.where(vtk_types == VTK_POLY_LINE, VTK_LINE, vtk_types)

@@ -27,9 +27,13 @@ import csv
 import math
 import sys
 import tomllib
+from collections import namedtuple
 from pathlib import Path
 
 import numpy as np
+
+
+Run = namedtuple("Run", "dir kind t r y u lam theta")
 
 
 def load(d):
@@ -43,7 +47,7 @@ def load(d):
     if case.exists():
         with open(case, "rb") as f:
             kind = tomllib.load(f).get("control", {}).get("type", kind)
-    return kind, col("t"), col("r"), col("y"), col("u"), col("lambda"), theta
+    return Run(d, kind, col("t"), col("r"), col("y"), col("u"), col("lambda"), theta)
 
 
 def metrics(t, r, y, u, last):
@@ -80,7 +84,7 @@ def main() -> int:
     ap.add_argument("--last", type=float, default=10.0)
     ap.add_argument("--figures", help="directory for Figures 4-6 (one per controller)")
     a = ap.parse_args()
-    data = [(d, *load(d)) for d in a.runs]
+    data = [load(d) for d in a.runs]
     print("| run | controller | t_end | dr | settle (+-10 %) | overshoot | peak e after band | "
           "steady error (last) | sum abs du | max u | 0 <= u <= 0.5 |")
     print("|---|---|---|---|---|---|---|---|---|---|---|")
@@ -132,7 +136,7 @@ def study_figures(data, out):
     out.mkdir(parents=True, exist_ok=True)
     first = {}
     for run in data:
-        first.setdefault(run[1], run)
+        first.setdefault(run.kind, run)
     for number, kind in ((4, "pi"), (5, "pcac"), (6, "pcaci")):
         run = first.get(kind)
         if run is None:
@@ -154,7 +158,7 @@ def study_figures(data, out):
         ax[ie].plot(t, r - y, label=kind)
         for o in others:
             if o in first:
-                ax[ie].plot(first[o][2], first[o][3] - first[o][4], lw=0.8, label=o)
+                ax[ie].plot(first[o].t, first[o].r - first[o].y, lw=0.8, label=o)
         for b in (band, -band):
             ax[ie].axhline(b, color="0.6", lw=0.6, ls=":")
         ax[ie].set_ylabel(f"({'abc'[ie]}) e = r - y")
