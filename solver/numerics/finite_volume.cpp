@@ -143,7 +143,7 @@ std::vector<std::string> FiniteVolume::wall_tags() const {
 }
 
 void FiniteVolume::update_geometry() {
-  m_lsq.build(m_mesh, m_num.gradient);
+  m_lsq.build(m_mesh, m_num.gradient, m_num.gradient_stencil);
   const int nc = m_mesh.n_cells();
   m_wall_distance.assign(nc, kNoWall);
   if (m_nv == 5 && !wall_tags().empty()) {

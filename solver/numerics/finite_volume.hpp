@@ -7,7 +7,9 @@
 /// with
 ///  - U_L, U_R: linear reconstruction of the primitive variables (rho, u, v, p, nu_tilde) to
 ///    the face centroid, W_f = W_i + phi_i grad W_i . (x_f - x_i), from least-squares gradients
-///    (gradient.hpp), optional Venkatakrishnan limiter phi (AIAA 93-0880); a face side whose
+///    (gradient.hpp) over the stencil numerics.gradient_stencil (default: the vertex
+///    neighbours, which keeps the unlimited scheme linearly stable on triangles; the face
+///    stencil is not), optional Venkatakrishnan limiter phi (AIAA 93-0880); a face side whose
 ///    reconstructed rho or p is not positive falls back to the cell value; with
 ///    sa_convection = first nu_tilde is not reconstructed;
 ///  - F_num the Roe or HLLC flux with grid velocity (solver/physics/inviscid.hpp);

@@ -78,6 +78,12 @@ NumericsConfig parse_numerics_config(core::Section s) {
                 : grad == "green_gauss" ? GradientKind::green_gauss
                 : grad == "hybrid"      ? GradientKind::hybrid
                                         : GradientKind::weighted_least_squares;
+  const std::string stencil = s.choice(
+      "gradient_stencil", {"vertex", "face"}, std::string("vertex"),
+      "Stencil of the least-squares gradients: every cell sharing a vertex with the cell, or its "
+      "face neighbours only (on triangles that stencil makes the unlimited second-order scheme "
+      "linearly unstable in some cells; see docs/numerics-steady.md)");
+  nc.gradient_stencil = stencil == "face" ? GradientStencil::face : GradientStencil::vertex;
   const std::string lim = s.choice("limiter", {"none", "venkatakrishnan"}, std::string("none"),
                                    "Slope limiter of the linear reconstruction");
   nc.limiter = lim == "venkatakrishnan" ? Limiter::venkatakrishnan : Limiter::none;

@@ -36,6 +36,10 @@ struct FlowConfig {
 /// Gradient reconstruction (config values "weighted_least_squares", "least_squares",
 /// "green_gauss", "hybrid": Green-Gauss on quadrilaterals, weighted least squares on the rest).
 enum class GradientKind { weighted_least_squares, least_squares, green_gauss, hybrid };
+/// Stencil of the least-squares cells (config values "vertex", "face"): the cells sharing a
+/// vertex with the cell (its face neighbours included), or only its face neighbours. Green-Gauss
+/// cells always use their faces.
+enum class GradientStencil { vertex, face };
 /// Slope limiter (config values "none", "venkatakrishnan").
 enum class Limiter { none, venkatakrishnan };
 /// Order of the nu_tilde convection (config values "second", "first").
@@ -46,6 +50,7 @@ struct NumericsConfig {
   InviscidScheme flux = InviscidScheme::roe;
   RoeOptions roe;  ///< entropy fix fraction and low-Mach option
   GradientKind gradient = GradientKind::weighted_least_squares;
+  GradientStencil gradient_stencil = GradientStencil::vertex;
   Limiter limiter = Limiter::none;
   double venkatakrishnan_k = 5.0;  ///< K in eps^2 = (K h)^3, h = sqrt(cell area)
   SaConvection sa_convection = SaConvection::second;

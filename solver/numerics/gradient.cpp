@@ -10,20 +10,24 @@ namespace flow {
 void LeastSquaresGradient::build_least_squares(const mesh::Mesh2D& m, int c, bool weighted) {
   const mesh::Vec2& xc = m.cell_centroid[c];
   double a = 0.0, b = 0.0, d = 0.0, scale = 0.0;
-  for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
-    const int f = m.cell_faces[s];
-    const mesh::Face& fc = m.faces[f];
-    const mesh::Vec2 xn = fc.neighbour < 0
-                              ? m.face_centroid[f]
-                              : m.cell_centroid[fc.owner == c ? fc.neighbour : fc.owner];
+  const auto accumulate = [&](const mesh::Vec2& xn) {
     const mesh::Vec2 dx = xn - xc;
     const double w = weighted ? 1.0 / dx.squaredNorm() : 1.0;
     a += w * dx[0] * dx[0];
     b += w * dx[0] * dx[1];
     d += w * dx[1] * dx[1];
     scale = std::max(scale, w * dx.squaredNorm());
-    m_coef[s] = w * dx;
+    return mesh::Vec2(w * dx);
+  };
+  for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+    const int f = m.cell_faces[s];
+    const mesh::Face& fc = m.faces[f];
+    m_coef[s] =
+        accumulate(fc.neighbour < 0 ? m.face_centroid[f]
+                                    : m.cell_centroid[fc.owner == c ? fc.neighbour : fc.owner]);
   }
+  for (int s = m_ext_offsets[c]; s < m_ext_offsets[c + 1]; ++s)
+    m_ext_coef[s] = accumulate(m.cell_centroid[m_ext_cells[s]]);
   const double det = a * d - b * b;
   if (!(det > 1e-12 * scale * scale))
     throw std::runtime_error("least-squares gradient: singular normal matrix at cell " +
@@ -33,10 +37,73 @@ void LeastSquaresGradient::build_least_squares(const mesh::Mesh2D& m, int c, boo
     const mesh::Vec2 v = m_coef[s];
     m_coef[s] = mesh::Vec2(ia * v[0] + ib * v[1], ib * v[0] + id * v[1]);
   }
+  for (int s = m_ext_offsets[c]; s < m_ext_offsets[c + 1]; ++s) {
+    const mesh::Vec2 v = m_ext_coef[s];
+    m_ext_coef[s] = mesh::Vec2(ia * v[0] + ib * v[1], ib * v[0] + id * v[1]);
+  }
 }
 
-void LeastSquaresGradient::build(const mesh::Mesh2D& m, GradientKind kind) {
+void LeastSquaresGradient::build_extended_stencil(const mesh::Mesh2D& m, GradientKind kind,
+                                                  GradientStencil stencil) {
   const int nc = m.n_cells();
+  if (m_stencil_valid && kind == m_stencil_kind && stencil == m_stencil &&
+      m.cell_offsets == m_stencil_offsets && m.cell_nodes == m_stencil_nodes)
+    return;  // same topology: the geometry moved, the stencil did not
+  m_stencil_valid = true;
+  m_stencil_offsets = m.cell_offsets;
+  m_stencil_nodes = m.cell_nodes;
+  m_stencil_kind = kind;
+  m_stencil = stencil;
+  m_ext_offsets.assign(nc + 1, 0);
+  m_ext_cells.clear();
+  const auto least_squares_cell = [&](int c) {
+    if (kind == GradientKind::green_gauss) return false;
+    return kind != GradientKind::hybrid || m.cell_offsets[c + 1] - m.cell_offsets[c] != 4;
+  };
+  if (stencil == GradientStencil::face || kind == GradientKind::green_gauss) {
+    m_ext_coef.clear();
+    return;
+  }
+  // Cells of every node (CSR), in increasing cell order.
+  const int nn = m.n_nodes();
+  std::vector<int> node_offsets(nn + 1, 0), node_cells;
+  for (int v : m.cell_nodes) ++node_offsets[v + 1];
+  for (int v = 0; v < nn; ++v) node_offsets[v + 1] += node_offsets[v];
+  node_cells.resize(m.cell_nodes.size());
+  std::vector<int> fill(node_offsets.begin(), node_offsets.end() - 1);
+  for (int c = 0; c < nc; ++c)
+    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s)
+      node_cells[fill[m.cell_nodes[s]]++] = c;
+  std::vector<int> cand;
+  for (int c = 0; c < nc; ++c) {
+    if (least_squares_cell(c)) {
+      cand.clear();
+      for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+        const int v = m.cell_nodes[s];
+        cand.insert(cand.end(), node_cells.begin() + node_offsets[v],
+                    node_cells.begin() + node_offsets[v + 1]);
+      }
+      std::sort(cand.begin(), cand.end());
+      cand.erase(std::unique(cand.begin(), cand.end()), cand.end());
+      for (int j : cand) {
+        if (j == c) continue;
+        bool face_neighbour = false;
+        for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+          const mesh::Face& fc = m.faces[m.cell_faces[s]];
+          if (fc.neighbour >= 0 && (fc.owner == j || fc.neighbour == j)) face_neighbour = true;
+        }
+        if (!face_neighbour) m_ext_cells.push_back(j);
+      }
+    }
+    m_ext_offsets[c + 1] = static_cast<int>(m_ext_cells.size());
+  }
+  m_ext_coef.assign(m_ext_cells.size(), mesh::Vec2::Zero());
+}
+
+void LeastSquaresGradient::build(const mesh::Mesh2D& m, GradientKind kind,
+                                 GradientStencil stencil) {
+  const int nc = m.n_cells();
+  build_extended_stencil(m, kind, stencil);
   m_coef.assign(m.cell_faces.size(), mesh::Vec2::Zero());
   if (kind == GradientKind::green_gauss || kind == GradientKind::hybrid) {
     // grad q_c = (1/A_c) sum_f q_f n_f |f| with q_f = q_c + w_f (q_n - q_c); sum_f n_f |f| = 0
@@ -87,6 +154,11 @@ void LeastSquaresGradient::compute(const mesh::Mesh2D& m, int K, const double* q
               ? qb + static_cast<std::size_t>(f - nif) * K
               : qc + static_cast<std::size_t>(fc.owner == c ? fc.neighbour : fc.owner) * K;
       const mesh::Vec2& cf = m_coef[s];
+      for (int k = 0; k < K; ++k) g[k] += cf * (qn[k] - q0[k]);
+    }
+    for (int s = m_ext_offsets[c]; s < m_ext_offsets[c + 1]; ++s) {
+      const double* qn = qc + static_cast<std::size_t>(m_ext_cells[s]) * K;
+      const mesh::Vec2& cf = m_ext_coef[s];
       for (int k = 0; k < K; ++k) g[k] += cf * (qn[k] - q0[k]);
     }
   }

@@ -3,13 +3,22 @@
 /// (c_j = w_j n_j |f_j| / A_i with distance weights w_j, exact on tensor-product quads only) or
 /// the hybrid of the two (Green-Gauss on quadrilaterals, weighted least squares elsewhere).
 ///
-/// For cell i with face neighbours j (boundary faces contribute their face centroid and the
-/// boundary value), d_j = x_j - x_i and weights w_j = 1/|d_j|^2 (weighted) or 1 (plain):
+/// For cell i with stencil cells j and boundary faces (which contribute their face centroid and
+/// the boundary value), d_j = x_j - x_i and weights w_j = 1/|d_j|^2 (weighted) or 1 (plain):
 ///   M_i = sum_j w_j d_j d_j^T,   grad q_i = M_i^{-1} sum_j w_j d_j (q_j - q_i).
 /// The 2x2 normal matrices are inverted once per geometry update and folded into one
 /// coefficient vector per cell face, c_j = M_i^{-1} w_j d_j, so an evaluation is
 /// grad q_i = sum_j c_j (q_j - q_i). Exact for linear fields (Blazek, Computational Fluid
 /// Dynamics, 3rd ed., sec. 5.3.4; Mavriplis, AIAA 2003-3986).
+///
+/// Stencil (GradientStencil): `face` uses the face neighbours only; `vertex` adds every cell that
+/// shares a node with i but no face ("extended" cells, stored in their own CSR after the face
+/// slots). The face-neighbour stencil of a triangle has 3 cells for 2 unknowns, and on the
+/// generated airfoil meshes it makes the unlimited second-order upwind scheme linearly unstable
+/// in a few triangles: the linearised entropy (density) advection operator has eigenvalues with
+/// Re > 0, localized at single cells, and a density hole grows there until the run fails (found
+/// at cell 6291 of the level-0 bleed mesh, growth x2.3 per 5 steps). With the vertex stencil
+/// that operator has no such eigenvalue (tests/verification/test_entropy_stability.cpp).
 #include <vector>
 
 #include "mesh/mesh2d.hpp"
@@ -21,7 +30,8 @@ class LeastSquaresGradient {
  public:
   /// Precomputes the coefficients from the current mesh geometry. Throws std::runtime_error
   /// naming the cell if its normal matrix is singular (collinear neighbours).
-  void build(const mesh::Mesh2D& m, GradientKind kind);
+  void build(const mesh::Mesh2D& m, GradientKind kind,
+             GradientStencil stencil = GradientStencil::vertex);
 
   /// Gradients of K fields. `qc` holds n_cells*K cell values (cell-major), `qb` holds
   /// n_boundary_faces*K values at the boundary face centroids (boundary face b = face
@@ -32,11 +42,28 @@ class LeastSquaresGradient {
 
   /// Coefficient c_j of every cell-face slot (same CSR as mesh.cell_faces).
   const std::vector<mesh::Vec2>& coefficients() const { return m_coef; }
+  /// Extended (vertex-only) stencil cells of cell c: [extended_offsets()[c],
+  /// extended_offsets()[c + 1]) index extended_cells() and extended_coefficients(); empty for the
+  /// face stencil and for Green-Gauss cells.
+  const std::vector<int>& extended_offsets() const { return m_ext_offsets; }
+  const std::vector<int>& extended_cells() const { return m_ext_cells; }
+  const std::vector<mesh::Vec2>& extended_coefficients() const { return m_ext_coef; }
 
  private:
-  /// Least-squares coefficients of cell c (weights 1/|d|^2 or 1).
+  /// Least-squares coefficients of cell c (weights 1/|d|^2 or 1), face slots and the extended
+  /// cells m_ext_cells[m_ext_offsets[c]..m_ext_offsets[c+1]).
   void build_least_squares(const mesh::Mesh2D& m, int c, bool weighted);
+  /// Vertex-only neighbours of every cell (sorted), or an empty stencil for every cell.
+  void build_extended_stencil(const mesh::Mesh2D& m, GradientKind kind, GradientStencil stencil);
   std::vector<mesh::Vec2> m_coef;
+  std::vector<int> m_ext_offsets;
+  std::vector<int> m_ext_cells;
+  std::vector<mesh::Vec2> m_ext_coef;
+  /// Topology the extended stencil was built for, to rebuild it only when it changes.
+  bool m_stencil_valid = false;
+  std::vector<int> m_stencil_offsets, m_stencil_nodes;
+  GradientKind m_stencil_kind = GradientKind::weighted_least_squares;
+  GradientStencil m_stencil = GradientStencil::face;
 };
 
 }  // namespace flow

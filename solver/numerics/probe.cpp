@@ -253,7 +253,7 @@ void PrimitiveReconstruction::prepare(const FiniteVolume& fv, const Eigen::Vecto
   m_U = U;
   m_nv = fv.n_var();
   fv.to_primitive_field(U, m_W);
-  m_lsq.build(fv.mesh(), fv.numerics_config().gradient);
+  m_lsq.build(fv.mesh(), fv.numerics_config().gradient, fv.numerics_config().gradient_stencil);
 }
 
 void PrimitiveReconstruction::boundary_value(int f, double* q) const {
@@ -289,6 +289,11 @@ void PrimitiveReconstruction::gradient(int c, Vec2* g) const {
       qn = cell_value(fc.owner == c ? fc.neighbour : fc.owner);
     }
     for (int k = 0; k < m_nv; ++k) g[k] += coef[s] * (qn[k] - q0[k]);
+  }
+  const auto& eo = m_lsq.extended_offsets();
+  for (int s = eo[c]; s < eo[c + 1]; ++s) {
+    const double* qn = cell_value(m_lsq.extended_cells()[s]);
+    for (int k = 0; k < m_nv; ++k) g[k] += m_lsq.extended_coefficients()[s] * (qn[k] - q0[k]);
   }
 }
 

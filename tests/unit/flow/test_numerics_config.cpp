@@ -55,11 +55,13 @@ TEST(NumericsConfig, DefaultsAndChoices) {
   EXPECT_EQ(d.flux, flow::InviscidScheme::roe);
   EXPECT_EQ(d.limiter, flow::Limiter::none);
   EXPECT_EQ(d.gradient, flow::GradientKind::weighted_least_squares);
+  EXPECT_EQ(d.gradient_stencil, flow::GradientStencil::vertex);
   EXPECT_EQ(d.sa_convection, flow::SaConvection::second);
   EXPECT_DOUBLE_EQ(d.roe.entropy_fix, 0.05);
   core::Config b = core::Config::parse(
       "[numerics]\nflux = \"hllc\"\nlimiter = \"venkatakrishnan\"\nlimiter_k = 2\n"
-      "sa_convection = \"first\"\ngradient = \"least_squares\"\nlow_mach_fix = \"rieper\"\n",
+      "sa_convection = \"first\"\ngradient = \"least_squares\"\nlow_mach_fix = \"rieper\"\n"
+      "gradient_stencil = \"face\"\n",
       "t.toml");
   const flow::NumericsConfig e = flow::parse_numerics_config(b.root().sub("numerics", ""));
   EXPECT_EQ(e.flux, flow::InviscidScheme::hllc);
@@ -67,6 +69,7 @@ TEST(NumericsConfig, DefaultsAndChoices) {
   EXPECT_DOUBLE_EQ(e.venkatakrishnan_k, 2.0);
   EXPECT_EQ(e.sa_convection, flow::SaConvection::first);
   EXPECT_EQ(e.gradient, flow::GradientKind::least_squares);
+  EXPECT_EQ(e.gradient_stencil, flow::GradientStencil::face);
   EXPECT_EQ(e.roe.low_mach, flow::RoeOptions::LowMach::rieper);
   core::Config c = core::Config::parse("[numerics]\nflux = \"ausm\"\n", "t.toml");
   try {
@@ -74,6 +77,15 @@ TEST(NumericsConfig, DefaultsAndChoices) {
     FAIL() << "no error";
   } catch (const core::ConfigError& err) {
     EXPECT_NE(std::string(err.what()).find("hllc"), std::string::npos) << err.what();
+  }
+  core::Config s = core::Config::parse("[numerics]\ngradient_stencil = \"node\"\n", "t.toml");
+  try {
+    flow::parse_numerics_config(s.root().sub("numerics", ""));
+    FAIL() << "no error";
+  } catch (const core::ConfigError& err) {
+    const std::string w = err.what();
+    EXPECT_NE(w.find("gradient_stencil"), std::string::npos) << w;
+    EXPECT_NE(w.find("vertex"), std::string::npos) << w;
   }
 }
 

@@ -1,10 +1,14 @@
 // Least-squares gradients: exact for linear fields on triangles, quads, mixed and perturbed
-// meshes (both weightings), boundary faces included through their face-centroid values.
+// meshes (both weightings, vertex and face stencils), boundary faces included through their
+// face-centroid values; the vertex stencil's cells.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <set>
 #include <stdexcept>
+#include <vector>
 
 #include "mesh/structured.hpp"
 #include "solver/numerics/gradient.hpp"
@@ -17,6 +21,7 @@ struct GradCase {
   CellPattern pattern;
   double perturbation;
   flow::GradientKind kind;
+  flow::GradientStencil stencil = flow::GradientStencil::vertex;
 };
 
 class LinearGradient : public ::testing::TestWithParam<GradCase> {};
@@ -35,7 +40,7 @@ TEST_P(LinearGradient, ExactForLinearFields) {
   spec.stretch_y = {mesh::StretchKind::geometric, 1.3};
   const mesh::Mesh2D m = mesh::rectangle(spec);
   flow::LeastSquaresGradient lsq;
-  lsq.build(m, gc.kind);
+  lsq.build(m, gc.kind, gc.stencil);
   // Two fields: q0 = 2 + 3x - 5y, q1 = -1 + 0.25x + 7y (large offsets test cancellation).
   const int K = 2;
   const auto f = [](const mesh::Vec2& x, int k) {
@@ -64,7 +69,83 @@ INSTANTIATE_TEST_SUITE_P(
         GradCase{CellPattern::mixed, 0.0, flow::GradientKind::least_squares},
         GradCase{CellPattern::triangles, 0.25, flow::GradientKind::least_squares},
         GradCase{CellPattern::quads, 0.25, flow::GradientKind::weighted_least_squares},
-        GradCase{CellPattern::mixed, 0.25, flow::GradientKind::weighted_least_squares}));
+        GradCase{CellPattern::mixed, 0.25, flow::GradientKind::weighted_least_squares},
+        GradCase{CellPattern::triangles, 0.25, flow::GradientKind::weighted_least_squares,
+                 flow::GradientStencil::face},
+        GradCase{CellPattern::mixed, 0.25, flow::GradientKind::least_squares,
+                 flow::GradientStencil::face}));
+
+TEST(LinearGradient, VertexStencilCells) {
+  // The extended cells of every cell are exactly the cells that share a node with it and are
+  // neither the cell nor a face neighbour (brute force over all cells); the face stencil and
+  // the Green-Gauss quadrilaterals of the hybrid kind have none; the stencil follows the
+  // topology when the same object is rebuilt for another mesh; and the hybrid kind's
+  // least-squares triangles are exact for a linear field on a perturbed mixed mesh.
+  mesh::RectangleSpec spec;
+  spec.nx = spec.ny = 6;
+  spec.perturbation = 0.2;
+  spec.pattern = CellPattern::mixed;
+  const mesh::Mesh2D m = mesh::rectangle(spec);
+  flow::LeastSquaresGradient g;
+  g.build(m, flow::GradientKind::weighted_least_squares);
+  const auto& off = g.extended_offsets();
+  ASSERT_EQ(static_cast<int>(off.size()), m.n_cells() + 1);
+  const auto nodes_of = [&](int c) {
+    return std::set<int>(m.cell_nodes.begin() + m.cell_offsets[c],
+                         m.cell_nodes.begin() + m.cell_offsets[c + 1]);
+  };
+  int total = 0;
+  for (int c = 0; c < m.n_cells(); ++c) {
+    std::set<int> face_nb;
+    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+      const mesh::Face& fc = m.faces[m.cell_faces[s]];
+      if (fc.neighbour >= 0) face_nb.insert(fc.owner == c ? fc.neighbour : fc.owner);
+    }
+    std::vector<int> expected;
+    const std::set<int> nc = nodes_of(c);
+    for (int j = 0; j < m.n_cells(); ++j) {
+      if (j == c || face_nb.count(j)) continue;
+      const std::set<int> nj = nodes_of(j);
+      if (std::any_of(nj.begin(), nj.end(), [&](int v) { return nc.count(v) > 0; }))
+        expected.push_back(j);
+    }
+    const std::vector<int> got(g.extended_cells().begin() + off[c],
+                               g.extended_cells().begin() + off[c + 1]);
+    EXPECT_EQ(got, expected) << "cell " << c;
+    total += static_cast<int>(got.size());
+  }
+  EXPECT_GT(total, m.n_cells());
+  g.build(m, flow::GradientKind::weighted_least_squares, flow::GradientStencil::face);
+  EXPECT_TRUE(g.extended_cells().empty());
+
+  g.build(m, flow::GradientKind::hybrid);
+  std::vector<double> qc(m.n_cells()), qb(m.n_faces() - m.n_interior_faces);
+  for (int c = 0; c < m.n_cells(); ++c)
+    qc[c] = 2.0 + 3.0 * m.cell_centroid[c][0] - 5.0 * m.cell_centroid[c][1];
+  for (int f = m.n_interior_faces; f < m.n_faces(); ++f)
+    qb[f - m.n_interior_faces] = 2.0 + 3.0 * m.face_centroid[f][0] - 5.0 * m.face_centroid[f][1];
+  std::vector<mesh::Vec2> gr(m.n_cells());
+  g.compute(m, 1, qc.data(), qb.data(), gr.data());
+  int triangles = 0;
+  for (int c = 0; c < m.n_cells(); ++c) {
+    if (m.cell_offsets[c + 1] - m.cell_offsets[c] == 4) {
+      EXPECT_EQ(g.extended_offsets()[c + 1], g.extended_offsets()[c]) << "quad " << c;
+      continue;
+    }
+    ++triangles;
+    EXPECT_LT((gr[c] - mesh::Vec2(3.0, -5.0)).norm(), 1e-11) << "triangle " << c;
+  }
+  EXPECT_GT(triangles, 10);
+
+  spec.pattern = CellPattern::quads;
+  spec.perturbation = 0.0;
+  const mesh::Mesh2D quads = mesh::rectangle(spec);
+  g.build(quads, flow::GradientKind::hybrid);
+  EXPECT_TRUE(g.extended_cells().empty());
+  g.build(quads, flow::GradientKind::least_squares);
+  EXPECT_EQ(static_cast<int>(g.extended_offsets().size()), quads.n_cells() + 1);
+  EXPECT_EQ(g.extended_offsets()[1] - g.extended_offsets()[0], 1);  // the corner cell's diagonal
+}
 
 TEST(LinearGradient, WeightingsDifferForQuadraticFields) {
   // Not a tautology check: the two weightings give different (inexact) gradients for a
