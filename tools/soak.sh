@@ -7,9 +7,10 @@
 # column except the wall time "Time(sec)"), and reports the resident memory of the uninterrupted
 # run over time (sampled from /proc every 10 s into full/rss.csv) and the peak RSS of every
 # restarted segment. Memory counts as flat when the RSS at the end exceeds the RSS after the
-# first segment by less than 5 % (+ 8 MiB for allocator slack). Both runs write a checkpoint
-# every EVERY steps (a checkpoint drops the kept factorization, as a restart starts without one),
-# so the two follow the same refactorization policy.
+# first segment by less than 5 % (+ 8 MiB for allocator slack). The uninterrupted run writes no
+# checkpoint before its end (output.checkpoint_every = STEPS): it keeps its preconditioner
+# factorization across the restart steps, while every restarted segment rebuilds the one its
+# checkpoint kept (/policy/preconditioner), so equality tests exactly that.
 #
 # usage: tools/soak.sh [STEPS=5000] [SEED=1] [EVERY=500] [OUT=runs/soak]
 #        tools/soak.sh --compare [OUT=runs/soak]
@@ -58,6 +59,17 @@ for name in ("history.csv", "control.csv"):
         n_common = n - 1  # steps 1..n-1 after row 0
 partial = n_common < steps
 print(f"steps compared: {n_common} of {steps}" + (" (PARTIAL: the runs were stopped before the end)" if partial else ""))
+# Restart steps where the uninterrupted run reused a factorization made before the restart (its
+# step s + 1 made none): there equality needs the checkpoint's kept factorization.
+try:
+    hist = list(csv.DictReader(open(f"{out}/full/history.csv")))
+    segs = list(csv.DictReader(open(f"{out}/restarted/segments.csv")))
+    rs = [int(x["last_step"]) for x in segs[:-1] if int(x["last_step"]) + 1 < len(hist)]
+    kept = [s for s in rs if int(hist[s + 1]["Factorizations"]) == 0]
+    print(f"restart steps: {len(rs)}; at {len(kept)} of them the uninterrupted run kept an earlier "
+          f"factorization ({', '.join(map(str, kept)) or 'none'})")
+except (OSError, KeyError, ValueError) as e:
+    print(f"restart steps: not determined ({e})")
 rss = list(csv.DictReader(open(f"{out}/full/rss.csv")))
 seg = list(csv.DictReader(open(f"{out}/restarted/segments.csv")))
 if rss:
@@ -114,7 +126,7 @@ text = re.sub(r'(?ms)^\[setpoint\].*\Z', '[setpoint]\nkind = "steps"\nreference 
               f'times = {times}\nvalues = {values}\n', text)
 text = re.sub(r'(?m)^name = ".*"$', 'name = "soak"', text, count=1)
 text = re.sub(r'(?m)^t_end = .*$', f't_end = {t_end!r}', text, count=1)
-text += f'\n[output]\nfields_every = 0\ncheckpoint_every = {every}\n'
+text += f'\n[output]\nfields_every = 0\ncheckpoint_every = {steps}\n'
 open(dst, 'w').write(text)
 print(f"soak case: {dst}: {steps} steps to t = {t_end:g}, {len(times)} setpoint steps (seed {seed})")
 PY

@@ -143,6 +143,31 @@ int check_plunge(Case& c, RunContext& ctx) {
   return 0;
 }
 
+/// Rebuilds the preconditioner factorization a checkpoint kept (/policy/*), after
+/// integ.restore(). A checkpoint without a policy state (written by an earlier build) leaves
+/// none: the first step refactors. Throws io::CheckpointError naming `file`.
+void restore_factorization(flow::BdfIntegrator& integ, const io::Checkpoint& ck,
+                           const std::string& file) {
+  if (ck.policy_reals.empty() && ck.policy_ints.empty()) {
+    if (!ck.preconditioner.empty())
+      throw io::CheckpointError(file +
+                                ": dataset /policy/preconditioner: a matrix without the "
+                                "refactorization history in /policy/reals and /policy/ints");
+    return;
+  }
+  flow::RefactorHistory h;
+  try {
+    h = flow::decode_refactor_history(ck.policy_reals, ck.policy_ints);
+  } catch (const std::invalid_argument& e) {
+    throw io::CheckpointError(file + ": datasets /policy/reals, /policy/ints: " + e.what());
+  }
+  try {
+    integ.restore_factorization(h, ck.preconditioner);
+  } catch (const std::exception& e) {
+    throw io::CheckpointError(file + ": dataset /policy/preconditioner: " + e.what());
+  }
+}
+
 /// The developed flow a case starts from ([initial]): the final checkpoint of the case
 /// `initial.from_case`, produced here first (in its own run directory, a sibling of `out`) when
 /// it is missing or incomplete. Returns the checkpoint and its file name.
@@ -267,6 +292,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       io::config_sections_hash(c.config.resolved(), io::case_hash_sections);
   std::ostringstream config_text;
   config_text << toml::toml_formatter{c.config.resolved()};
+  const std::size_t preconditioner_values = fv.pattern().values().size();
   auto expectations = [&](std::uint64_t hash) {
     const mesh::Mesh2D& m = ctx.built.mesh;
     io::CheckpointExpectations ex;
@@ -276,6 +302,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     ex.n_var = fv.n_var();
     ex.mesh_hash = mesh_hash;
     ex.case_hash = hash;
+    ex.preconditioner_values = preconditioner_values;
     return ex;
   };
   auto check_admissible = [&](const io::Checkpoint& ck, const std::string& file) {
@@ -304,8 +331,12 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     check_admissible(ck, restart);
     if (loop) loop->restore(ck, restart);
     integ.restore(ck.levels);
+    restore_factorization(integ, ck, restart);
     restart_time = ck.time;
-    std::cout << fmt::format("restart: {} at step {}, t = {}\n", restart, ck.step, ck.time);
+    std::cout << fmt::format("restart: {} at step {}, t = {}{}\n", restart, ck.step, ck.time,
+                             ck.preconditioner.empty()
+                                 ? std::string()
+                                 : "; the kept preconditioner factorization rebuilt from it");
   } else if (!c.initial.from_case.empty()) {
     const auto [ck, file] = initial_state(c, out, expectations(0));
     check_admissible(ck, file);
@@ -355,10 +386,11 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     ck.time = integ.time();
     ck.levels = integ.levels();
     if (loop) loop->save(ck);
+    // The kept factorization (its matrix and the policy state): a restart rebuilds it and
+    // repeats the steps of an uninterrupted run bit for bit.
+    flow::encode_refactor_history(integ.refactor_history(), ck.policy_reals, ck.policy_ints);
+    ck.preconditioner = integ.factorized_matrix();
     io::write_checkpoint(out / "checkpoint.h5", ck);
-    // A restarted run starts without a factorization: drop ours too, so that both repeat the
-    // same refactorization policy from here (bit-identical continuation).
-    integ.invalidate_factorization();
   };
   // Diagnostics: newton.csv, one row per Newton iterate (output.newton_log), continued on restart
   // like history.csv.

@@ -47,6 +47,7 @@ constexpr const char* p_extra_reals = "/loop/extra_reals";
 constexpr const char* p_extra_ints = "/loop/extra_ints";
 constexpr const char* p_policy_reals = "/policy/reals";
 constexpr const char* p_policy_ints = "/policy/ints";
+constexpr const char* p_preconditioner = "/policy/preconditioner";
 
 std::string hex(std::uint64_t h) {
   return fmt::format("{:016x}", h);
@@ -138,6 +139,7 @@ class Reader {
   Reader(const fs::path& path) : m_rep{path.string()}, m_file(open(path)) {}
 
   const Reporter& rep() const { return m_rep; }
+  bool exists(const std::string& path) const { return m_file.exists(path); }
 
   /// Checks the first extent of a simple rank-`rank` dataset against `e` before anything is
   /// allocated; other problems (missing, type, rank) are left to File::read.
@@ -297,6 +299,13 @@ Checkpoint load(const fs::path& path, const CheckpointExpectations* exp) {
   ck.extra_ints = in.ints(p_extra_ints, small);
   ck.policy_reals = in.reals(p_policy_reals, small);
   ck.policy_ints = in.ints(p_policy_ints, small);
+  // Optional: checkpoints of earlier builds have no preconditioner.
+  if (in.exists(p_preconditioner))
+    ck.preconditioner = in.reals(
+        p_preconditioner, !exp ? any
+                          : exp->preconditioner_values
+                              ? Extent::empty_or(static_cast<long>(*exp->preconditioner_values))
+                              : small);
   return ck;
 }
 
@@ -370,7 +379,8 @@ bool identical(const Checkpoint& a, const Checkpoint& b) {
          eqd(a.u_current, b.u_current) && eqd(a.u_next, b.u_next) &&
          eqd(a.next_sample_time, b.next_sample_time) && a.sample_index == b.sample_index &&
          eq(a.extra_reals, b.extra_reals) && a.extra_ints == b.extra_ints &&
-         eq(a.policy_reals, b.policy_reals) && a.policy_ints == b.policy_ints;
+         eq(a.policy_reals, b.policy_reals) && a.policy_ints == b.policy_ints &&
+         eq(a.preconditioner, b.preconditioner);
 }
 
 /// write_hdf5_atomic (built in memory, then written, read back by `verify` and renamed) with
@@ -446,6 +456,7 @@ std::vector<CheckpointDataset> encode_checkpoint(const Checkpoint& ck) {
   d.push_back(i64(p_extra_ints, ck.extra_ints));
   d.push_back(f64(p_policy_reals, ck.policy_reals));
   d.push_back(i64(p_policy_ints, ck.policy_ints));
+  d.push_back(f64(p_preconditioner, ck.preconditioner));
   return d;
 }
 
@@ -503,6 +514,15 @@ void validate_checkpoint(const Checkpoint& ck, const CheckpointExpectations& e,
   if (lv.swept_previous.size() != nf)
     r.fail(p_swept_previous,
            size_problem(lv.swept_previous.size(), "n_faces = " + std::to_string(e.n_faces), false));
+  if (e.preconditioner_values && !ck.preconditioner.empty() &&
+      ck.preconditioner.size() != *e.preconditioner_values)
+    r.fail(p_preconditioner,
+           size_problem(ck.preconditioner.size(),
+                        std::to_string(*e.preconditioner_values) +
+                            " (the preconditioner matrix of this case: pattern blocks x n_var^2)",
+                        true));
+  if (!e.preconditioner_values)
+    check_limit(r, p_preconditioner, ck.preconditioner.size(), checkpoint_max_free_elements);
   validate_checkpoint_values(ck, file);
 }
 
@@ -589,6 +609,7 @@ void validate_checkpoint_values(const Checkpoint& ck, const std::string& file) {
            "sample index " + std::to_string(ck.sample_index) + " is negative (must be >= 0)");
   check_finite(r, p_extra_reals, ck.extra_reals);
   check_finite(r, p_policy_reals, ck.policy_reals);
+  check_finite(r, p_preconditioner, ck.preconditioner);
 }
 
 std::uint64_t config_sections_hash(const toml::table& resolved,

@@ -38,6 +38,10 @@
 ///   /loop/extra_ints           int64   [any]
 ///   /policy/reals              float64 [any]
 ///   /policy/ints               int64   [any]
+///   /policy/preconditioner     float64 [0|np]     optional (absent = empty): the matrix the
+///                                                 kept preconditioner factorization was
+///                                                 computed from (np values, see
+///                                                 CheckpointExpectations::preconditioner_values)
 /// "any" extents are limited to checkpoint_max_free_elements. Files are written atomically
 /// (io::write_atomic: temporary file in the same directory, fsync, rename) and read back
 /// before the rename, so a checkpoint under its final name is always complete.
@@ -107,6 +111,9 @@ struct Checkpoint {
   // --- the solver policy state (e.g. adaptive time-step or CFL memory; defined by the owner) --
   std::vector<double> policy_reals;
   std::vector<std::int64_t> policy_ints;
+  /// The matrix of the kept preconditioner factorization (flow::NewtonKrylovSolver::
+  /// factorized_matrix), empty when none is kept. Finite values only.
+  std::vector<double> preconditioner;
 };
 
 /// What the case being restarted requires of a checkpoint.
@@ -118,6 +125,9 @@ struct CheckpointExpectations {
   std::uint64_t mesh_hash = 0;  ///< mesh::Mesh2D::hash() of this case's reference mesh
   /// When set, /meta/case_hash must equal it (a restart with changed physics is refused).
   std::optional<std::uint64_t> case_hash;
+  /// Values of a preconditioner matrix of this case (pattern blocks x n_var^2): when set,
+  /// /policy/preconditioner must be empty or have exactly this many values.
+  std::optional<std::size_t> preconditioner_values;
 };
 
 /// Write `ck` to `path` atomically. Checks `ck` first (validate_checkpoint_values: a checkpoint

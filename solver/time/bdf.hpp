@@ -108,8 +108,17 @@ class BdfIntegrator {
   long step_index() const { return m_lv.step; }
   const Eigen::VectorXd& state() const { return m_lv.U; }
   const TimeOptions& options() const { return m_opt; }
-  /// Drop the kept preconditioner factorization (at checkpoints: a restart starts without one).
-  void invalidate_factorization() { m_newton.invalidate_factorization(); }
+  /// The kept preconditioner factorization and its policy state, for a checkpoint
+  /// (NewtonKrylovSolver::factorized_matrix, refactor_history).
+  const RefactorHistory& refactor_history() const { return m_newton.refactor_history(); }
+  const std::vector<double>& factorized_matrix() const { return m_newton.factorized_matrix(); }
+  /// Number of values of factorized_matrix() on this mesh.
+  std::size_t factorized_matrix_values() { return m_newton.matrix_values(); }
+  /// After restore(): rebuild the factorization a checkpoint kept (see
+  /// NewtonKrylovSolver::restore_factorization), so the next steps repeat the run that wrote it.
+  void restore_factorization(const RefactorHistory& history, const std::vector<double>& matrix) {
+    m_newton.restore_factorization(history, matrix);
+  }
   /// The last failed attempt since construction (nullptr if none).
   const FailedAttempt* last_failure() const { return m_failure ? &*m_failure : nullptr; }
   /// Move the mesh to the geometry of the last failed attempt, for a diagnostic output; the

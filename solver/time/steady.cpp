@@ -143,6 +143,53 @@ bool refactor_due(const RefactorHistory& h, double cfl, const SteadyOptions& o, 
   return false;
 }
 
+void encode_refactor_history(const RefactorHistory& h, std::vector<double>& reals,
+                             std::vector<std::int64_t>& ints) {
+  reals = {h.cfl_at_factorization, h.time_scale_at_factorization};
+  ints = {h.have_factorization ? 1 : 0, h.last_step_failed ? 1 : 0, h.steps_since_factorization,
+          h.last_gmres_iterations, h.last_gmres_converged ? 1 : 0};
+}
+
+RefactorHistory decode_refactor_history(const std::vector<double>& reals,
+                                        const std::vector<std::int64_t>& ints) {
+  if (reals.size() != 2 || ints.size() != 5)
+    throw std::invalid_argument(
+        "the refactorization history has " + std::to_string(reals.size()) + " reals and " +
+        std::to_string(ints.size()) +
+        " integers, expected 2 (cfl_at_factorization, time_scale_at_factorization) and 5 "
+        "(have_factorization, last_step_failed, steps_since_factorization, "
+        "last_gmres_iterations, last_gmres_converged)");
+  const char* flag_names[] = {"have_factorization", "last_step_failed", nullptr, nullptr,
+                              "last_gmres_converged"};
+  for (int k : {0, 1, 4})
+    if (ints[k] != 0 && ints[k] != 1)
+      throw std::invalid_argument(std::string(flag_names[k]) + " = " + std::to_string(ints[k]) +
+                                  " (allowed: 0 or 1)");
+  const char* count_names[] = {nullptr, nullptr, "steps_since_factorization",
+                               "last_gmres_iterations"};
+  for (int k : {2, 3})
+    if (ints[k] < 0 || ints[k] > std::numeric_limits<int>::max())
+      throw std::invalid_argument(std::string(count_names[k]) + " = " + std::to_string(ints[k]) +
+                                  " (allowed: 0 to " +
+                                  std::to_string(std::numeric_limits<int>::max()) + ")");
+  RefactorHistory h;
+  h.have_factorization = ints[0] == 1;
+  h.last_step_failed = ints[1] == 1;
+  h.steps_since_factorization = static_cast<int>(ints[2]);
+  h.last_gmres_iterations = static_cast<int>(ints[3]);
+  h.last_gmres_converged = ints[4] == 1;
+  h.cfl_at_factorization = reals[0];
+  h.time_scale_at_factorization = reals[1];
+  if (!std::isfinite(reals[0]) || reals[0] < 0.0 || (h.have_factorization && reals[0] == 0.0))
+    throw std::invalid_argument(
+        "cfl_at_factorization = " + std::to_string(reals[0]) +
+        (h.have_factorization ? " (must be finite and > 0)" : " (must be finite and >= 0)"));
+  if (!std::isfinite(reals[1]) || reals[1] < 0.0)
+    throw std::invalid_argument("time_scale_at_factorization = " + std::to_string(reals[1]) +
+                                " (must be finite and >= 0)");
+  return h;
+}
+
 double ser_cfl(double norm_ref, double norm, double penalty, const SteadyOptions& o) {
   double cfl = o.cfl_max;
   if (std::isfinite(norm) && norm > 0.0) {
@@ -273,6 +320,54 @@ void NewtonKrylovSolver::rms_per_equation(const Eigen::VectorXd& F,
   for (int k = 0; k < nv; ++k) rms[k] = std::sqrt(rms[k] / std::max(nc, 1));
 }
 
+void NewtonKrylovSolver::ensure_analyzed() {
+  if (m_analyzed) return;
+  const int nv = m_sys.n_var();
+  const int nc = m_sys.n_cells();
+  m_jac = m_sys.pattern();
+  if (m_jac.n_rows() != nc || m_jac.block_size() != nv)
+    throw std::invalid_argument("NewtonKrylovSolver: pattern() is " +
+                                std::to_string(m_jac.n_rows()) + " x block " +
+                                std::to_string(m_jac.block_size()) + ", expected " +
+                                std::to_string(nc) + " x block " + std::to_string(nv));
+  m_prec->analyze(m_jac);
+  m_analyzed = true;
+}
+
+const std::vector<double>& NewtonKrylovSolver::factorized_matrix() const {
+  static const std::vector<double> none;
+  return m_hist.have_factorization ? m_jac.values() : none;
+}
+
+std::size_t NewtonKrylovSolver::matrix_values() {
+  ensure_analyzed();
+  return m_jac.values().size();
+}
+
+void NewtonKrylovSolver::restore_factorization(const RefactorHistory& history,
+                                               const std::vector<double>& matrix) {
+  ensure_analyzed();
+  if (!history.have_factorization) {
+    if (!matrix.empty())
+      throw std::invalid_argument("a matrix of " + std::to_string(matrix.size()) +
+                                  " values without a kept factorization (expected none)");
+    m_hist = history;
+    return;
+  }
+  if (matrix.size() != m_jac.values().size())
+    throw std::invalid_argument("the factorized matrix has " + std::to_string(matrix.size()) +
+                                " values, this system's pattern has " +
+                                std::to_string(m_jac.values().size()));
+  for (std::size_t i = 0; i < matrix.size(); ++i)
+    if (!std::isfinite(matrix[i]))
+      throw std::invalid_argument("the factorized matrix has a non-finite value at [" +
+                                  std::to_string(i) + "]");
+  m_hist = RefactorHistory{};  // no kept factorization until this one succeeds
+  m_jac.values() = matrix;
+  m_prec->factorize(m_jac);
+  m_hist = history;
+}
+
 SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
                                        const SteadyMonitor& monitor) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -295,16 +390,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     throw SteadySolverError("steady solver: the initial state is not admissible at " +
                             m_sys.describe_cell(bad_cell));
 
-  if (!m_analyzed) {
-    m_jac = m_sys.pattern();
-    if (m_jac.n_rows() != nc || m_jac.block_size() != nv)
-      throw std::invalid_argument("NewtonKrylovSolver: pattern() is " +
-                                  std::to_string(m_jac.n_rows()) + " x block " +
-                                  std::to_string(m_jac.block_size()) + ", expected " +
-                                  std::to_string(nc) + " x block " + std::to_string(nv));
-    m_prec->analyze(m_jac);
-    m_analyzed = true;
-  }
+  ensure_analyzed();
   m_residual_evals = 0;
 
   SteadyResult res;

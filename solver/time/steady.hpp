@@ -166,6 +166,17 @@ struct RefactorHistory {
   double time_scale_at_factorization = 0.0;  ///< sum of the time-term diagonal then (0: none)
 };
 
+/// The history as two flat vectors (a checkpoint's /policy/reals and /policy/ints): reals =
+/// {cfl_at_factorization, time_scale_at_factorization}, ints = {have_factorization,
+/// last_step_failed, steps_since_factorization, last_gmres_iterations, last_gmres_converged}.
+void encode_refactor_history(const RefactorHistory& h, std::vector<double>& reals,
+                             std::vector<std::int64_t>& ints);
+/// The inverse of encode_refactor_history. Throws std::invalid_argument naming the entry for a
+/// wrong length, a flag other than 0 or 1, a negative count, or a non-finite or negative real
+/// (a kept factorization needs cfl_at_factorization > 0).
+RefactorHistory decode_refactor_history(const std::vector<double>& reals,
+                                        const std::vector<std::int64_t>& ints);
+
 /// The refactorization policy (file comment): true when the preconditioner must be refactored
 /// before solving with pseudo-time CFL `cfl`. Pure function.
 /// `time_scale` is the sum of the time-term diagonal of this solve (0 without one): a
@@ -238,9 +249,19 @@ class NewtonKrylovSolver {
   const SteadyOptions& options() const { return m_opt; }
   /// Policy state carried between solves (reuse_across_steps).
   const RefactorHistory& refactor_history() const { return m_hist; }
-  /// Drop the kept factorization: the next solve refactors (e.g. at every checkpoint, so that a
-  /// restarted run, which starts without one, repeats the policy of an uninterrupted run).
-  void invalidate_factorization() { m_hist.have_factorization = false; }
+  /// The matrix the kept factorization was computed from: the block values of the pattern()
+  /// (first-order Jacobian plus the pseudo-time and time-term diagonal), empty when no
+  /// factorization is kept. With refactor_history() it is what a checkpoint needs so that a
+  /// restarted run repeats the solves of an uninterrupted one bit for bit.
+  const std::vector<double>& factorized_matrix() const;
+  /// Number of values of a factorized_matrix() of this system (pattern blocks x n_var^2).
+  std::size_t matrix_values();
+  /// Continue from a checkpoint: factor `matrix` (as factorized_matrix() gave it) and take
+  /// `history` as the policy state. `matrix` must be empty when history.have_factorization is
+  /// false (the next solve then refactors) and have matrix_values() finite values otherwise.
+  /// Throws std::invalid_argument for a size or flag mismatch or a non-finite value,
+  /// linalg::LinearSolverError when the factorization fails.
+  void restore_factorization(const RefactorHistory& history, const std::vector<double>& matrix);
 
  private:
   /// R(U) into R and F(U) = c U + g + R into F; false when a value of F is not finite (the
@@ -248,6 +269,8 @@ class NewtonKrylovSolver {
   bool evaluate(const Eigen::VectorXd& U, const TimeTerm* time, Eigen::VectorXd& F,
                 Eigen::VectorXd& R, std::string* where);
   void rms_per_equation(const Eigen::VectorXd& F, std::vector<double>& rms) const;
+  /// Builds the pattern and its symbolic analysis on first use.
+  void ensure_analyzed();
 
   DiscreteSystem& m_sys;
   SteadyOptions m_opt;

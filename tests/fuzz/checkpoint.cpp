@@ -1,8 +1,9 @@
 // Fuzz harness: checkpoint validation (issue 7).
 //
 // Starts from a valid small checkpoint (a 3 x 2 mixed rectangle mesh, 5 variables, BDF2 levels,
-// a controller), encoded by io::encode_checkpoint into its datasets. The input is decoded as a
-// list of mutations of those datasets (at most 16; each is an opcode byte and its operands):
+// a controller, a 10-value preconditioner matrix), encoded by io::encode_checkpoint into its
+// datasets. The input is decoded as a list of mutations of those datasets (at most 16; each is
+// an opcode byte and its operands):
 //   0 set one value (raw 8 bytes)       1 set one value to a special (NaN, inf, -0, ...)
 //   2 new rank and extents              3 new element type: float64, int64, uint8 or int32
 //   4 drop the dataset                  5 move it to another dataset's path or a new path
@@ -89,8 +90,10 @@ const Base& base() {
     ck.extra_ints = {1};
     ck.policy_reals = {2.0};
     ck.policy_ints = {3};
+    ck.preconditioner = {1.0, 0.5, -0.25, 2.0, 4.0, 1e-3, 7.0, 0.0, -1.0, 3.0};
     Base out;
     out.expected = {m.n_cells(), m.n_nodes(), m.n_faces(), nv, m.hash(), ck.case_hash};
+    out.expected.preconditioner_values = ck.preconditioner.size();
     io::validate_checkpoint(ck, out.expected, "base");
     out.datasets = io::encode_checkpoint(ck);
     std::error_code ec;

@@ -4,15 +4,15 @@
 #  1. u = u_init = 0 up to control.start_time, within [u_min, u_max] always; one control.csv row
 #     per sample (every 2 steps); the sensor value in control.csv is the history's at that time.
 #  2. 24 steps in one go equal 12 steps + --restart + 12 steps bit for bit, in history.csv and
-#     control.csv (RLS updates with lambda < 1 on both sides of the restart; the factorization
-#     is dropped at the checkpoint in both runs).
+#     control.csv (RLS updates with lambda < 1 on both sides of the restart; the uninterrupted run
+#     writes no checkpoint at step 12 and keeps its factorization, the restart rebuilds it).
 #  3. A restart whose [control] section changed is refused (exit 2, naming the file).
 #  4. [initial] from_case: the runner produces the open-channel flow first (a sibling run
 #     directory), starts at t = 0 from its final state, and reuses it the second time.
 source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/channel_loop.toml" "$tmp/loop.toml"
 run() { local log=$1; shift; "$bin" run "$@" > "$log" 2>&1 || { tail -5 "$log"; fail "run $*"; }; }
-run "$tmp/full.log" "$tmp/loop.toml" --out "$tmp/full" --set output.newton_log=true
+run "$tmp/full.log" "$tmp/loop.toml" --out "$tmp/full" --set output.newton_log=true --set output.checkpoint_every=1000
 run "$tmp/p1.log" "$tmp/loop.toml" --out "$tmp/part" --set time.t_end=0.36
 cp "$tmp/part/checkpoint.h5" "$tmp/half.h5"
 run "$tmp/p2.log" "$tmp/loop.toml" --out "$tmp/part" --restart "$tmp/half.h5"
@@ -45,6 +45,8 @@ for f in ("history.csv", "control.csv"):
 nl = list(csv.DictReader(open(f"{sys.argv[1]}/newton.csv")))
 assert sorted({int(r["step"]) for r in nl}) == list(range(1, 25)), "newton.csv: not every step"
 assert sum(int(r["gmres"]) for r in nl) == sum(col("Linear_Solver_Iterations")), "newton.csv GMRES"
+s13 = [r for r in nl if r["step"] == "13" and r["iteration"] != "0"]
+assert s13 and s13[0]["refactored"] == "0", "the uninterrupted run refactored at step 13 (the restart step): the comparison would not test the kept factorization"
 print(f"ok: 24 steps = 12 + restart + 12 to the last digit; u in [{min(u)}, {max(u)}]; "
       f"lambda min {min(lam):.4f}")
 PY

@@ -4,7 +4,7 @@
 # t_end. Tried on the moving square (tests/data/square_unsteady.toml, both signals) and on the
 # closed loop (tests/data/channel_loop.toml, SIGTERM): there control.csv has whole rows too and,
 # after the restart, one row per sample k = 0..12 with u within [u_min, u_max], the history one
-# row per step.
+# row per step, both equal to an uninterrupted run to the last digit.
 source "$(dirname "$0")/common.bash" "$@"
 cp "$src/tests/data/square_unsteady.toml" "$src/tests/data/square_v41.msh" \
   "$src/tests/data/channel_loop.toml" "$tmp/"
@@ -66,4 +66,21 @@ assert [int(r[0]) for r in c[1:]] == list(range(13)), "control rows are not samp
 U = c[0].index("u")
 assert all(0.0 <= float(r[U]) <= 0.5 for r in c[1:]), "u outside [0, 0.5]"
 print(f"ok: SIGTERM in the closed loop after step {n_stop}; restarted to step 24, 13 samples")
+PY
+# The stop falls between checkpoints; the restart rebuilds the kept factorization from the
+# checkpoint, so the continuation equals an uninterrupted run to the last digit.
+"$bin" run "$tmp/channel_loop.toml" --out "$tmp/loopfull" --set output.checkpoint_every=1000000 \
+  > "$tmp/loopfull.log" 2>&1 || { tail -5 "$tmp/loopfull.log"; fail "uninterrupted closed loop"; }
+/usr/bin/python3 - "$tmp/loopfull" "$tmp/loop" "$n_stop" <<'PY' || exit 1
+import csv, sys
+def table(path):
+    rows = list(csv.reader(open(path)))
+    drop = rows[0].index("Time(sec)") if "Time(sec)" in rows[0] else None
+    return [[v for i, v in enumerate(r) if i != drop] for r in rows]
+for f in ("history.csv", "control.csv"):
+    a, b = table(f"{sys.argv[1]}/{f}"), table(f"{sys.argv[2]}/{f}")
+    assert len(a) == len(b), f"{f}: {len(a)} rows uninterrupted, {len(b)} stopped and restarted"
+    for i, (x, y) in enumerate(zip(a, b)):
+        assert x == y, f"{f} row {i} differs (stop after step {sys.argv[3]}):\n{x}\n{y}"
+print(f"ok: stopped after step {sys.argv[3]} and restarted = uninterrupted, to the last digit")
 PY

@@ -23,9 +23,8 @@
 
 #include "ale/motion.hpp"
 #include "mesh/structured.hpp"
-#include "solver/numerics/bc.hpp"
-#include "solver/numerics/flow_config.hpp"
 #include "solver/time/bdf.hpp"
+#include "tests/unit/flow/flow_case.hpp"
 
 namespace {
 
@@ -64,14 +63,11 @@ struct VortexRun {
 
 VortexRun advance(int n_steps) {
   mesh::Mesh2D m = mesh::box(1.0, 32, mesh::CellPattern::mixed, 0.2);
-  core::Config cfg = core::Config::parse(
+  const auto system = flow::ftest::make_finite_volume(
+      m,
       "[flow]\nphysics = \"euler\"\nmach = 0.2\nalpha_deg = 15\n[bc.farfield]\ntype = "
-      "\"farfield\"\n",
-      "time_order.toml");
-  auto root = cfg.root();
-  flow::FlowConfig f = flow::parse_flow_config(root.sub("flow", ""));
-  auto bcs = flow::parse_boundary_conditions(root.sub("bc", ""), m.tags, f);
-  flow::FiniteVolume fv(m, f, flow::NumericsConfig{}, std::move(bcs));
+      "\"farfield\"\n");
+  flow::FiniteVolume& fv = *system;
   const int nv = fv.n_var();
   const std::vector<mesh::Vec2> x0 = m.nodes;
   // Interior nodes move (sin(pi x) sin(pi y) vanishes on the box sides); peak displacement 0.05,

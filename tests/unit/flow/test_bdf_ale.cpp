@@ -8,9 +8,8 @@
 
 #include "ale/motion.hpp"
 #include "mesh/structured.hpp"
-#include "solver/numerics/bc.hpp"
-#include "solver/numerics/flow_config.hpp"
 #include "solver/time/bdf.hpp"
+#include "tests/unit/flow/flow_case.hpp"
 
 namespace {
 
@@ -23,14 +22,10 @@ AleCase make(flow::Physics physics) {
   AleCase s;
   s.mesh = mesh::box(1.0, 12, mesh::CellPattern::mixed, 0.2);
   const std::string phys = physics == flow::Physics::rans_sa ? "rans_sa" : "laminar";
-  core::Config cfg = core::Config::parse(
-      "[flow]\nphysics = \"" + phys +
-          "\"\nmach = 0.2\nreynolds = 1e5\nalpha_deg = 15\n[bc.farfield]\ntype = \"farfield\"\n",
-      "t.toml");
-  auto root = cfg.root();
-  flow::FlowConfig f = flow::parse_flow_config(root.sub("flow", ""));
-  auto bcs = flow::parse_boundary_conditions(root.sub("bc", ""), s.mesh.tags, f);
-  s.fv = std::make_unique<flow::FiniteVolume>(s.mesh, f, flow::NumericsConfig{}, std::move(bcs));
+  s.fv = flow::ftest::make_finite_volume(
+      s.mesh, "[flow]\nphysics = \"" + phys +
+                  "\"\nmach = 0.2\nreynolds = 1e5\nalpha_deg = 15\n[bc.farfield]\ntype = "
+                  "\"farfield\"\n");
   return s;
 }
 

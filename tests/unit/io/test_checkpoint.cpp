@@ -85,6 +85,7 @@ CheckpointExpectations expectations() {
   e.n_var = n_var;
   e.mesh_hash = m.hash();
   e.case_hash = 0x0123456789abcdefull;
+  e.preconditioner_values = 40;
   return e;
 }
 
@@ -133,6 +134,7 @@ Checkpoint full_checkpoint(bool has_previous = true, bool has_controller = true)
   ck.extra_ints = {7};
   ck.policy_reals = {1e12, 0.5};
   ck.policy_ints = {3, 4, 5};
+  for (int i = 0; i < 40; ++i) ck.preconditioner.push_back(tricky(i + 200));
   return ck;
 }
 
@@ -188,6 +190,7 @@ void expect_identical(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.extra_ints, b.extra_ints);
   expect_same_bits(a.policy_reals, b.policy_reals, "policy_reals");
   EXPECT_EQ(a.policy_ints, b.policy_ints);
+  expect_same_bits(a.preconditioner, b.preconditioner, "preconditioner");
 }
 
 CheckpointDataset& find(std::vector<CheckpointDataset>& d, const std::string& path) {
@@ -482,6 +485,15 @@ std::vector<BadFile> bad_files() {
                  x.shape = {300};
                },
                "dataset /meta/code_version: shape [300]: more than the limit of 256 values"});
+  c.push_back({"preconditioner of another size",
+               [](auto& d) {
+                 auto& x = find(d, "/policy/preconditioner");
+                 x.reals.resize(39);
+                 x.shape = {39};
+               },
+               "dataset /policy/preconditioner: shape [39], expected [40] or [0]"});
+  c.push_back({"non-finite preconditioner value", set_real("/policy/preconditioner", 11, NAN),
+               "dataset /policy/preconditioner: non-finite value nan at [11]"});
   c.push_back({"free vector over the limit",
                [](auto& d) {
                  auto& x = find(d, "/loop/extra_ints");
@@ -536,6 +548,22 @@ TEST(Checkpoint, CaseHashIsOptional) {
   ck.case_hash = 99;
   io::write_checkpoint(dir.path / "c.h5", ck);
   expect_identical(io::read_checkpoint(dir.path / "c.h5", e), ck);
+}
+
+TEST(Checkpoint, PreconditionerIsOptional) {
+  // Files of earlier builds have no /policy/preconditioner: they read with none (the restart
+  // then refactors at its first step); an empty one reads the same way.
+  TempDir dir("noprec");
+  auto d = io::encode_checkpoint(full_checkpoint());
+  d.erase(std::remove_if(d.begin(), d.end(),
+                         [](auto& x) { return x.path == "/policy/preconditioner"; }),
+          d.end());
+  io::write_checkpoint_datasets(dir.path / "old.h5", d);
+  Checkpoint want = full_checkpoint();
+  want.preconditioner.clear();
+  expect_identical(io::read_checkpoint(dir.path / "old.h5", expectations()), want);
+  io::write_checkpoint(dir.path / "empty.h5", want);
+  expect_identical(io::read_checkpoint(dir.path / "empty.h5", expectations()), want);
 }
 
 TEST(Checkpoint, InMemoryChecks) {
