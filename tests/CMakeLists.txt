@@ -50,7 +50,21 @@ if(BLEEDFOIL_BENCH)
   endforeach()
 endif()
 
-# libFuzzer harnesses (tests/fuzz): only with BLEEDFOIL_FUZZ=ON and clang (tools/fuzz.sh).
+# libFuzzer harnesses (tests/fuzz): fuzzing only with BLEEDFOIL_FUZZ=ON and clang (tools/fuzz.sh).
+# Otherwise each harness is linked with a replay driver and runs its seed corpus as a test, so
+# the harnesses compile with every change.
 if(BLEEDFOIL_FUZZ)
   add_subdirectory(fuzz)
+else()
+  set(fuzz_dir ${PROJECT_SOURCE_DIR}/tests/fuzz)
+  foreach(h config gmsh checkpoint)
+    add_executable(replay_${h} ${fuzz_dir}/${h}.cpp ${fuzz_dir}/replay_main.cpp)
+    target_compile_definitions(replay_${h} PRIVATE BLEEDFOIL_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+    set_target_properties(replay_${h} PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR}/fuzz)
+    add_test(NAME fuzz.${h}.replay COMMAND replay_${h} ${fuzz_dir}/corpus/${h})
+    set_tests_properties(fuzz.${h}.replay PROPERTIES LABELS "unit")
+  endforeach()
+  target_link_libraries(replay_config PRIVATE bf_app)
+  target_link_libraries(replay_gmsh PRIVATE bf_mesh)
+  target_link_libraries(replay_checkpoint PRIVATE bf_io)
 endif()

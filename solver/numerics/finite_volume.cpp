@@ -132,6 +132,7 @@ FiniteVolume::FiniteVolume(const mesh::Mesh2D& mesh, FlowConfig flow, NumericsCo
   m_flux.resize(static_cast<std::size_t>(nf) * m_nv);
   m_face_lambda.resize(nf);
   m_source_integral.assign(static_cast<std::size_t>(nc) * m_nv, 0.0);
+  m_lsq.build(m_mesh, m_num.gradient, m_num.gradient_stencil);  // stencil and coefficients
   update_geometry();
 }
 
@@ -143,7 +144,7 @@ std::vector<std::string> FiniteVolume::wall_tags() const {
 }
 
 void FiniteVolume::update_geometry() {
-  m_lsq.build(m_mesh, m_num.gradient, m_num.gradient_stencil);
+  m_lsq.update_geometry(m_mesh);
   const int nc = m_mesh.n_cells();
   m_wall_distance.assign(nc, kNoWall);
   if (m_nv == 5 && !wall_tags().empty()) {

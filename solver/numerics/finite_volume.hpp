@@ -126,6 +126,8 @@ class FiniteVolume final : public DiscreteSystem {
   const mesh::Mesh2D& mesh() const { return m_mesh; }
   const FlowConfig& flow_config() const { return m_flow; }
   const NumericsConfig& numerics_config() const { return m_num; }
+  /// The reconstruction gradient operator, for the current geometry (update_geometry).
+  const LeastSquaresGradient& gradient() const { return m_lsq; }
   const BoundaryCondition& boundary_condition(int tag) const { return *m_bcs.at(tag); }
   /// Wall distance used by the SA source (1e100 without walls).
   const std::vector<double>& wall_distance() const { return m_wall_distance; }

@@ -43,24 +43,16 @@ void LeastSquaresGradient::build_least_squares(const mesh::Mesh2D& m, int c, boo
   }
 }
 
-void LeastSquaresGradient::build_extended_stencil(const mesh::Mesh2D& m, GradientKind kind,
-                                                  GradientStencil stencil) {
+bool LeastSquaresGradient::least_squares_cell(const mesh::Mesh2D& m, int c) const {
+  if (m_kind == GradientKind::green_gauss) return false;
+  return m_kind != GradientKind::hybrid || m.cell_offsets[c + 1] - m.cell_offsets[c] != 4;
+}
+
+void LeastSquaresGradient::build_extended_stencil(const mesh::Mesh2D& m) {
   const int nc = m.n_cells();
-  if (m_stencil_valid && kind == m_stencil_kind && stencil == m_stencil &&
-      m.cell_offsets == m_stencil_offsets && m.cell_nodes == m_stencil_nodes)
-    return;  // same topology: the geometry moved, the stencil did not
-  m_stencil_valid = true;
-  m_stencil_offsets = m.cell_offsets;
-  m_stencil_nodes = m.cell_nodes;
-  m_stencil_kind = kind;
-  m_stencil = stencil;
   m_ext_offsets.assign(nc + 1, 0);
   m_ext_cells.clear();
-  const auto least_squares_cell = [&](int c) {
-    if (kind == GradientKind::green_gauss) return false;
-    return kind != GradientKind::hybrid || m.cell_offsets[c + 1] - m.cell_offsets[c] != 4;
-  };
-  if (stencil == GradientStencil::face || kind == GradientKind::green_gauss) {
+  if (m_stencil == GradientStencil::face || m_kind == GradientKind::green_gauss) {
     m_ext_coef.clear();
     return;
   }
@@ -76,7 +68,7 @@ void LeastSquaresGradient::build_extended_stencil(const mesh::Mesh2D& m, Gradien
       node_cells[fill[m.cell_nodes[s]]++] = c;
   std::vector<int> cand;
   for (int c = 0; c < nc; ++c) {
-    if (least_squares_cell(c)) {
+    if (least_squares_cell(m, c)) {
       cand.clear();
       for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
         const int v = m.cell_nodes[s];
@@ -102,66 +94,52 @@ void LeastSquaresGradient::build_extended_stencil(const mesh::Mesh2D& m, Gradien
 
 void LeastSquaresGradient::build(const mesh::Mesh2D& m, GradientKind kind,
                                  GradientStencil stencil) {
+  m_kind = kind;
+  m_stencil = stencil;
+  build_extended_stencil(m);
+  m_built = true;
+  update_geometry(m);
+}
+
+void LeastSquaresGradient::update_geometry(const mesh::Mesh2D& m) {
+  if (!m_built) throw std::logic_error("LeastSquaresGradient::update_geometry before build()");
   const int nc = m.n_cells();
-  build_extended_stencil(m, kind, stencil);
   m_coef.assign(m.cell_faces.size(), mesh::Vec2::Zero());
-  if (kind == GradientKind::green_gauss || kind == GradientKind::hybrid) {
+  for (int c = 0; c < nc; ++c) {
+    if (least_squares_cell(m, c)) {
+      build_least_squares(m, c, m_kind != GradientKind::least_squares);
+      continue;
+    }
     // grad q_c = (1/A_c) sum_f q_f n_f |f| with q_f = q_c + w_f (q_n - q_c); sum_f n_f |f| = 0
     // for a closed cell leaves c_f = w_f n_f |f| / A_c (n_f out of c). w_f = d_c / (d_c + d_n)
     // (distances of the two centroids to the face centroid); 1 on boundary faces, whose value
     // is given at the face centroid.
-    for (int c = 0; c < nc; ++c) {
-      if (kind == GradientKind::hybrid && m.cell_offsets[c + 1] - m.cell_offsets[c] != 4) {
-        build_least_squares(m, c, true);
-        continue;
+    const mesh::Vec2& xc = m.cell_centroid[c];
+    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+      const int f = m.cell_faces[s];
+      const mesh::Face& fc = m.faces[f];
+      double w = 1.0;
+      if (fc.neighbour >= 0) {
+        const double dc = (m.face_centroid[f] - xc).norm();
+        const double dn =
+            (m.face_centroid[f] - m.cell_centroid[fc.owner == c ? fc.neighbour : fc.owner]).norm();
+        w = dc / (dc + dn);
       }
-      const mesh::Vec2& xc = m.cell_centroid[c];
-      for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
-        const int f = m.cell_faces[s];
-        const mesh::Face& fc = m.faces[f];
-        double w = 1.0;
-        if (fc.neighbour >= 0) {
-          const double dc = (m.face_centroid[f] - xc).norm();
-          const double dn =
-              (m.face_centroid[f] - m.cell_centroid[fc.owner == c ? fc.neighbour : fc.owner])
-                  .norm();
-          w = dc / (dc + dn);
-        }
-        const double sign = fc.owner == c ? 1.0 : -1.0;
-        m_coef[s] = (sign * w * m.face_length[f] / m.cell_area[c]) * m.face_normal[f];
-      }
+      const double sign = fc.owner == c ? 1.0 : -1.0;
+      m_coef[s] = (sign * w * m.face_length[f] / m.cell_area[c]) * m.face_normal[f];
     }
-    return;
   }
-  for (int c = 0; c < nc; ++c)
-    build_least_squares(m, c, kind == GradientKind::weighted_least_squares);
 }
 
 void LeastSquaresGradient::compute(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
                                    mesh::Vec2* grad) const {
   const int nc = m.n_cells();
   const int nif = m.n_interior_faces;
+  const auto cell = [&](int j) { return qc + static_cast<std::size_t>(j) * K; };
+  const auto boundary = [&](int f) { return qb + static_cast<std::size_t>(f - nif) * K; };
 #pragma omp parallel for schedule(static)
-  for (int c = 0; c < nc; ++c) {
-    mesh::Vec2* g = grad + static_cast<std::size_t>(c) * K;
-    const double* q0 = qc + static_cast<std::size_t>(c) * K;
-    for (int k = 0; k < K; ++k) g[k].setZero();
-    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
-      const int f = m.cell_faces[s];
-      const mesh::Face& fc = m.faces[f];
-      const double* qn =
-          fc.neighbour < 0
-              ? qb + static_cast<std::size_t>(f - nif) * K
-              : qc + static_cast<std::size_t>(fc.owner == c ? fc.neighbour : fc.owner) * K;
-      const mesh::Vec2& cf = m_coef[s];
-      for (int k = 0; k < K; ++k) g[k] += cf * (qn[k] - q0[k]);
-    }
-    for (int s = m_ext_offsets[c]; s < m_ext_offsets[c + 1]; ++s) {
-      const double* qn = qc + static_cast<std::size_t>(m_ext_cells[s]) * K;
-      const mesh::Vec2& cf = m_ext_coef[s];
-      for (int k = 0; k < K; ++k) g[k] += cf * (qn[k] - q0[k]);
-    }
-  }
+  for (int c = 0; c < nc; ++c)
+    cell_gradient(m, c, K, cell(c), cell, boundary, grad + static_cast<std::size_t>(c) * K);
 }
 
 }  // namespace flow

@@ -28,10 +28,13 @@ namespace flow {
 
 class LeastSquaresGradient {
  public:
-  /// Precomputes the coefficients from the current mesh geometry. Throws std::runtime_error
-  /// naming the cell if its normal matrix is singular (collinear neighbours).
+  /// Builds the stencil of mesh `m` and the coefficients from its current geometry. Throws
+  /// std::runtime_error naming the cell if its normal matrix is singular (collinear neighbours).
   void build(const mesh::Mesh2D& m, GradientKind kind,
              GradientStencil stencil = GradientStencil::vertex);
+  /// Recomputes the coefficients after the nodes of the mesh of the last build() moved (same
+  /// topology, same stencil). Throws as build().
+  void update_geometry(const mesh::Mesh2D& m);
 
   /// Gradients of K fields. `qc` holds n_cells*K cell values (cell-major), `qb` holds
   /// n_boundary_faces*K values at the boundary face centroids (boundary face b = face
@@ -39,6 +42,29 @@ class LeastSquaresGradient {
   /// each cell sums in its cell_faces order (deterministic).
   void compute(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
                mesh::Vec2* grad) const;
+
+  /// Gradients of K fields at cell c into g[0..K): q0 = the values of c, cell(j) the values of
+  /// cell j, boundary(f) those at the centroid of boundary face f (each a const double* to K
+  /// values). Sums over the face slots in cell_faces order, then the extended cells: compute()
+  /// is this for every cell.
+  template <class CellValues, class BoundaryValues>
+  void cell_gradient(const mesh::Mesh2D& m, int c, int K, const double* q0, CellValues&& cell,
+                     BoundaryValues&& boundary, mesh::Vec2* g) const {
+    for (int k = 0; k < K; ++k) g[k].setZero();
+    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+      const int f = m.cell_faces[s];
+      const mesh::Face& fc = m.faces[f];
+      const double* qn =
+          fc.neighbour < 0 ? boundary(f) : cell(fc.owner == c ? fc.neighbour : fc.owner);
+      const mesh::Vec2& cf = m_coef[s];
+      for (int k = 0; k < K; ++k) g[k] += cf * (qn[k] - q0[k]);
+    }
+    for (int s = m_ext_offsets[c]; s < m_ext_offsets[c + 1]; ++s) {
+      const double* qn = cell(m_ext_cells[s]);
+      const mesh::Vec2& cf = m_ext_coef[s];
+      for (int k = 0; k < K; ++k) g[k] += cf * (qn[k] - q0[k]);
+    }
+  }
 
   /// Coefficient c_j of every cell-face slot (same CSR as mesh.cell_faces).
   const std::vector<mesh::Vec2>& coefficients() const { return m_coef; }
@@ -54,16 +80,16 @@ class LeastSquaresGradient {
   /// cells m_ext_cells[m_ext_offsets[c]..m_ext_offsets[c+1]).
   void build_least_squares(const mesh::Mesh2D& m, int c, bool weighted);
   /// Vertex-only neighbours of every cell (sorted), or an empty stencil for every cell.
-  void build_extended_stencil(const mesh::Mesh2D& m, GradientKind kind, GradientStencil stencil);
+  void build_extended_stencil(const mesh::Mesh2D& m);
+  /// Whether cell c uses least squares (not Green-Gauss) with the kind of the last build().
+  bool least_squares_cell(const mesh::Mesh2D& m, int c) const;
   std::vector<mesh::Vec2> m_coef;
   std::vector<int> m_ext_offsets;
   std::vector<int> m_ext_cells;
   std::vector<mesh::Vec2> m_ext_coef;
-  /// Topology the extended stencil was built for, to rebuild it only when it changes.
-  bool m_stencil_valid = false;
-  std::vector<int> m_stencil_offsets, m_stencil_nodes;
-  GradientKind m_stencil_kind = GradientKind::weighted_least_squares;
-  GradientStencil m_stencil = GradientStencil::face;
+  GradientKind m_kind = GradientKind::weighted_least_squares;
+  GradientStencil m_stencil = GradientStencil::vertex;
+  bool m_built = false;
 };
 
 }  // namespace flow

@@ -253,7 +253,6 @@ void PrimitiveReconstruction::prepare(const FiniteVolume& fv, const Eigen::Vecto
   m_U = U;
   m_nv = fv.n_var();
   fv.to_primitive_field(U, m_W);
-  m_lsq.build(fv.mesh(), fv.numerics_config().gradient, fv.numerics_config().gradient_stencil);
 }
 
 void PrimitiveReconstruction::boundary_value(int f, double* q) const {
@@ -273,28 +272,14 @@ void PrimitiveReconstruction::boundary_value(int f, double* q) const {
 
 void PrimitiveReconstruction::gradient(int c, Vec2* g) const {
   if (!m_fv) throw std::logic_error("PrimitiveReconstruction::gradient before prepare()");
-  const mesh::Mesh2D& m = m_fv->mesh();
-  const double* q0 = cell_value(c);
-  const auto& coef = m_lsq.coefficients();
-  for (int k = 0; k < m_nv; ++k) g[k].setZero();
   std::array<double, 5> qb{};
-  for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
-    const int f = m.cell_faces[s];
-    const mesh::Face& fc = m.faces[f];
-    const double* qn;
-    if (fc.neighbour < 0) {
-      boundary_value(f, qb.data());
-      qn = qb.data();
-    } else {
-      qn = cell_value(fc.owner == c ? fc.neighbour : fc.owner);
-    }
-    for (int k = 0; k < m_nv; ++k) g[k] += coef[s] * (qn[k] - q0[k]);
-  }
-  const auto& eo = m_lsq.extended_offsets();
-  for (int s = eo[c]; s < eo[c + 1]; ++s) {
-    const double* qn = cell_value(m_lsq.extended_cells()[s]);
-    for (int k = 0; k < m_nv; ++k) g[k] += m_lsq.extended_coefficients()[s] * (qn[k] - q0[k]);
-  }
+  m_fv->gradient().cell_gradient(
+      m_fv->mesh(), c, m_nv, cell_value(c), [&](int j) { return cell_value(j); },
+      [&](int f) {
+        boundary_value(f, qb.data());
+        return static_cast<const double*>(qb.data());
+      },
+      g);
 }
 
 void PrimitiveReconstruction::value(int c, const Vec2& x, double* W) const {

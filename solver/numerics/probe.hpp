@@ -24,7 +24,7 @@
 /// reconstruction from the cell c that contains it,
 ///     W_p = W_c + grad W_c . (x_p - x_c),
 /// with the cell gradients computed exactly as FiniteVolume computes its reconstruction
-/// gradients: LeastSquaresGradient of the same kind (numerics.gradient) over the primitive cell
+/// gradients: its LeastSquaresGradient (FiniteVolume::gradient) over the primitive cell
 /// values, boundary faces contributing the boundary-condition state at the face centroid (the
 /// average of interior and ghost state for ghost conditions). No limiter is applied. When the
 /// reconstructed rho or p is not positive the cell value is used (as in the residual). The
@@ -125,7 +125,6 @@ class PrimitiveReconstruction {
   Eigen::VectorXd m_U;  ///< copy of the state (conservative)
   int m_nv = 0;
   Eigen::VectorXd m_W;
-  LeastSquaresGradient m_lsq;
 };
 
 // ---------------------------------------------------------------------------------------------

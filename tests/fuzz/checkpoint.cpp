@@ -92,7 +92,12 @@ const Base& base() {
     ck.policy_ints = {3};
     ck.preconditioner = {1.0, 0.5, -0.25, 2.0, 4.0, 1e-3, 7.0, 0.0, -1.0, 3.0};
     Base out;
-    out.expected = {m.n_cells(), m.n_nodes(), m.n_faces(), nv, m.hash(), ck.case_hash};
+    out.expected.n_cells = m.n_cells();
+    out.expected.n_nodes = m.n_nodes();
+    out.expected.n_faces = m.n_faces();
+    out.expected.n_var = nv;
+    out.expected.mesh_hash = m.hash();
+    out.expected.case_hash = ck.case_hash;
     out.expected.preconditioner_values = ck.preconditioner.size();
     io::validate_checkpoint(ck, out.expected, "base");
     out.datasets = io::encode_checkpoint(ck);
@@ -125,22 +130,22 @@ struct Object {
 /// Writes `objects` to a new HDF5 file `path`. Throws io::Hdf5Error for a layout HDF5 cannot hold
 /// (e.g. a dataset below a dataset).
 void write_objects(const fs::path& path, const std::vector<Object>& objects) {
-  io::File f(path, io::File::Mode::truncate);
-  for (const Object& o : objects) {
-    const CheckpointDataset& d = o.d;
-    if (o.store == Object::Store::group) {
-      f.create_group(d.path);
-    } else if (o.store == Object::Store::int32) {
-      f.write(d.path, std::vector<std::int32_t>(d.ints.begin(), d.ints.end()), d.shape);
-    } else if (d.type == Type::float64) {
-      f.write(d.path, d.reals, d.shape);
-    } else if (d.type == Type::int64) {
-      f.write(d.path, d.ints, d.shape);
-    } else {
-      f.write(d.path, d.bytes, d.shape);
+  io::write_hdf5_atomic(path, [&](io::File& f) {
+    for (const Object& o : objects) {
+      const CheckpointDataset& d = o.d;
+      if (o.store == Object::Store::group) {
+        f.create_group(d.path);
+      } else if (o.store == Object::Store::int32) {
+        f.write(d.path, std::vector<std::int32_t>(d.ints.begin(), d.ints.end()), d.shape);
+      } else if (d.type == Type::float64) {
+        f.write(d.path, d.reals, d.shape);
+      } else if (d.type == Type::int64) {
+        f.write(d.path, d.ints, d.shape);
+      } else {
+        f.write(d.path, d.bytes, d.shape);
+      }
     }
-  }
-  f.flush();
+  });
 }
 
 /// Consumes the fuzz input; reads past the end give zeros.
