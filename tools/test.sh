@@ -10,7 +10,8 @@ export OPENBLAS_NUM_THREADS=1
 if [ "${BLEEDFOIL_NO_ASAN:-0}" != "1" ]; then
   # Only the unit-test executables are built with the sanitizers (the executable and the
   # verification programs are exercised in the Release pass above).
-  units=(test_core test_mesh test_ale test_linalg test_io test_control test_flow test_app)
+  units=(test_core test_mesh test_ale test_linalg test_io test_control test_flow test_app
+         replay_config replay_gmsh replay_checkpoint)
   BLEEDFOIL_TARGETS="${units[*]}" "$here/tools/setup.sh" "$here/build-asan" -DBLEEDFOIL_SANITIZE=ON \
     -DBLEEDFOIL_BENCH=OFF -DCMAKE_BUILD_TYPE=RelWithDebInfo
   (cd "$here/build-asan" && ASAN_OPTIONS=detect_leaks=1 ctest --output-on-failure -j2 -L unit "$@")
