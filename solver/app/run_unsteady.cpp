@@ -292,7 +292,8 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
       io::config_sections_hash(c.config.resolved(), io::case_hash_sections);
   std::ostringstream config_text;
   config_text << toml::toml_formatter{c.config.resolved()};
-  const std::size_t preconditioner_values = fv.pattern().values().size();
+  flow::BdfIntegrator integ(fv, ctx.built.mesh, c.time, ctx.wall_tags);
+  const std::size_t preconditioner_values = integ.factorized_matrix_values();
   auto expectations = [&](std::uint64_t hash) {
     const mesh::Mesh2D& m = ctx.built.mesh;
     io::CheckpointExpectations ex;
@@ -314,7 +315,6 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
                                 std::to_string(bad));
   };
 
-  flow::BdfIntegrator integ(fv, ctx.built.mesh, c.time, ctx.wall_tags);
   flow::MotionFunction motion;
   if (c.motion.type == "analytic_wave")
     motion = [&](double t, std::vector<mesh::Vec2>& x) { c.motion.wave.positions(t, x_ref, x); };

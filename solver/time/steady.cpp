@@ -1,6 +1,8 @@
 /// Pseudo-transient Newton-Krylov solver (equations, policies and references in steady.hpp).
 #include "solver/time/steady.hpp"
 
+#include <fmt/format.h>
+
 #include <algorithm>
 #include <cmath>
 #include <limits>
@@ -182,10 +184,10 @@ RefactorHistory decode_refactor_history(const std::vector<double>& reals,
   h.time_scale_at_factorization = reals[1];
   if (!std::isfinite(reals[0]) || reals[0] < 0.0 || (h.have_factorization && reals[0] == 0.0))
     throw std::invalid_argument(
-        "cfl_at_factorization = " + std::to_string(reals[0]) +
+        "cfl_at_factorization = " + fmt::format("{}", reals[0]) +
         (h.have_factorization ? " (must be finite and > 0)" : " (must be finite and >= 0)"));
   if (!std::isfinite(reals[1]) || reals[1] < 0.0)
-    throw std::invalid_argument("time_scale_at_factorization = " + std::to_string(reals[1]) +
+    throw std::invalid_argument("time_scale_at_factorization = " + fmt::format("{}", reals[1]) +
                                 " (must be finite and >= 0)");
   return h;
 }

@@ -174,4 +174,7 @@ TEST(RefactorHistoryCodec, RoundTripsAndNamesBadEntries) {
   EXPECT_NE(message({0.0, 50.0}, ints).find("cfl_at_factorization"), std::string::npos);
   EXPECT_NE(message({1e12, std::nan("")}, ints).find("time_scale_at_factorization"),
             std::string::npos);
+  // The offending value is printed in full (a small negative one is not rounded to -0.000000).
+  EXPECT_NE(message({1e12, -1e-9}, ints).find("time_scale_at_factorization = -1e-09 (must be"),
+            std::string::npos);
 }
