@@ -226,12 +226,51 @@ LayerMesh extrude_layers(const std::vector<Vec2>& loop, const LayerParams& p) {
     }
     return 0.5 * (lo + hi);
   };
-  std::vector<double> H;
-  std::vector<Vec2> top(nr);
+  // Column tops, then a smoothing of the layer edge (Taubin lambda|mu passes on the tops, so the
+  // edge neither shrinks nor notches): the segment lengths of the layer edge vary gradually and
+  // it has no kinks, which the triangles beyond need (they cannot split its segments). A column
+  // runs from its wall point along the local ray and bends towards its top,
+  //   X_k = P + (1 - w) H_k f d + w (H_k / H_N) (Q - P),  w = H_k / H_N,
+  // so the wall-normal structure near the wall is unchanged. A move that would make a cell
+  // non-convex is not made.
+  std::vector<std::vector<double>> Hc(nr);
+  std::vector<Vec2> Q(nr);
+  auto column = [&](int r, int k, const Vec2& q) {
+    const std::vector<double>& h = Hc[r];
+    const double w = h[N] > 0.0 ? h[k] / h[N] : 0.0;
+    const Vec2& base = loop[rays[r].base];
+    return Vec2(base + (1.0 - w) * h[k] * rays[r].factor * rays[r].dir + w * w * (q - base));
+  };
+  auto convex_between = [&](int r, const Vec2& qr, int s, const Vec2& qs) {
+    for (int k = 1; k <= N; ++k) {
+      const Vec2 a = k == 1 ? loop[rays[r].base] : column(r, k - 1, qr);
+      const Vec2 b = k == 1 ? loop[rays[s].base] : column(s, k - 1, qs);
+      const Vec2 c = column(s, k, qs), d = column(r, k, qr);
+      std::array<Vec2, 4> v{a, d, c, b};
+      const int m = rays[r].base == rays[s].base && k == 1 ? 3 : 4;
+      for (int j = 0; j < m; ++j) {
+        const Vec2 e0 = v[(j + 1) % m] - v[j], e1 = v[(j + 2) % m] - v[(j + 1) % m];
+        if (cross(e0, e1) <= 0.0) return false;
+      }
+    }
+    return true;
+  };
   auto place_tops = [&] {
     for (int r = 0; r < nr; ++r) {
-      heights(ratio[r], H);
-      top[r] = position(r, H, N);
+      heights(ratio[r], Hc[r]);
+      Q[r] = position(r, Hc[r], N);
+    }
+    for (int it = 0; it < 2 * p.edge_smoothing; ++it) {
+      const double lambda = it % 2 == 0 ? 0.5 : -0.53;
+      std::vector<Vec2> nq = Q;
+      for (int r = 0; r < nr; ++r) {
+        const Vec2 mid = 0.5 * (Q[(r + nr - 1) % nr] + Q[(r + 1) % nr]);
+        nq[r] = Q[r] + lambda * (mid - Q[r]);
+      }
+      for (int r = 0; r < nr; ++r) {  // each move checked against the current neighbours
+        const int a = (r + nr - 1) % nr, b = (r + 1) % nr;
+        if (convex_between(a, Q[a], r, nq[r]) && convex_between(r, nq[r], b, Q[b])) Q[r] = nq[r];
+      }
     }
   };
   for (int pass = 0; pass < 6 && N > 1; ++pass) {
@@ -239,8 +278,11 @@ LayerMesh extrude_layers(const std::vector<Vec2>& loop, const LayerParams& p) {
     std::vector<double> lr(nr);
     for (int r = 0; r < nr; ++r) {
       const double sp =
-          0.5 * ((top[r] - top[(r + nr - 1) % nr]).norm() + (top[(r + 1) % nr] - top[r]).norm());
-      const double target = std::max(p.outer_ratio * sp, p.first_height);
+          0.5 * ((Q[r] - Q[(r + nr - 1) % nr]).norm() + (Q[(r + 1) % nr] - Q[r]).norm());
+      // The bent column stretches its last cell by |X_N - X_{N-1}| / (H_N - H_{N-1}).
+      const double nominal = Hc[r][N] - Hc[r][N - 1];
+      const double stretch = (column(r, N, Q[r]) - column(r, N - 1, Q[r])).norm() / nominal;
+      const double target = std::max(p.outer_ratio * sp / std::max(stretch, 1e-3), p.first_height);
       lr[r] = std::log(std::clamp(std::pow(target / p.first_height, 1.0 / (N - 1)), 1.0, p.growth));
     }
     for (int it = 0; it < 10; ++it) {  // gentle thickness variation along the loop
@@ -269,15 +311,15 @@ LayerMesh extrude_layers(const std::vector<Vec2>& loop, const LayerParams& p) {
     for (int r = 0; r < nr; ++r) ratio[r] = ratio_for(t[r]);
   }
 
+  place_tops();
   // Nodes: loop points, then the columns (node k of ray r at index col[r] + k - 1).
   out.nodes = loop;
   std::vector<int> col(nr);
   for (int r = 0; r < nr; ++r) {
     col[r] = static_cast<int>(out.nodes.size());
-    heights(ratio[r], H);
-    for (int k = 1; k <= N; ++k) out.nodes.push_back(position(r, H, k));
+    for (int k = 1; k <= N; ++k) out.nodes.push_back(column(r, k, Q[r]));
     out.outer.push_back(col[r] + N - 1);
-    out.outer_height.push_back((position(r, H, N) - position(r, H, N - 1)).norm());
+    out.outer_height.push_back((column(r, N, Q[r]) - column(r, N - 1, Q[r])).norm());
   }
   auto node = [&](int r, int k) { return k == 0 ? rays[r].base : col[r] + k - 1; };
   auto fail = [&](int r, const char* what) {

@@ -48,6 +48,9 @@ struct LayerParams {
   double max_turn_deg = 8.0;
   /// Largest change of the layer thickness per unit length along the wall (dimensionless).
   double thickness_slope = 0.5;
+  /// Taubin smoothing passes (lambda = 0.5, mu = -0.53) of the layer-edge points; the columns
+  /// bend towards the smoothed tops away from the wall.
+  int edge_smoothing = 20;
 };
 
 /// The extruded layers. Node indices 0 .. n-1 are the loop points; cells are node quadruples

@@ -22,6 +22,7 @@
 #include "mesh/boundary_layer.hpp"
 #include "mesh/cgal_mesher.hpp"
 #include "mesh/gmsh_io.hpp"
+#include "mesh/smooth.hpp"
 #include "mesh/split.hpp"
 #include "mesh/structured.hpp"
 
@@ -313,8 +314,13 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
     ci.holes.push_back(0.5 * (loop[best] + loop[(best + 1) % nloop]) + 1e-3 * Vec2(-d.y(), d.x()));
   }
   const CdtOutput co = triangulate_region(ci, static_cast<int>(as.in.nodes.size()));
+  const int first_free = static_cast<int>(as.in.nodes.size());
   for (const Vec2& p : co.new_points) as.in.nodes.push_back(p);
   for (const auto& t : co.triangles) as.in.add_cell({t[0], t[1], t[2]});
+  // The mesher may not split the layer edge, so triangles next to it can stay below its angle
+  // bound and the sizes of neighbours can differ more than the field says: the Steiner points
+  // are smoothed under a guard that never lowers the local worst value (mesh/smooth.hpp).
+  smooth_free_nodes(as.in, first_free);
 
   out.stats.surface_points = nloop;
   out.stats.layers = sc.layers;

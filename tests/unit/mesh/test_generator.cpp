@@ -27,11 +27,6 @@ struct Case {
   std::string name, toml;
   int level;
   int min_cells, max_cells;
-  /// Limits the test enforces. The project thresholds (QualityThresholds{}) where the mesher
-  /// meets them; where it does not yet (docs/mesh.md, "Open gaps"), the measured value rounded
-  /// up, so that a regression still fails. The shortfall against the project thresholds is
-  /// printed for every case.
-  mesh::QualityThresholds limits{};
 };
 
 class GeneratedMesh : public ::testing::TestWithParam<Case> {};
@@ -48,11 +43,8 @@ TEST_P(GeneratedMesh, StructureQualityAndSize) {
   for (const auto& e : mesh::check_mesh(b.mesh)) ADD_FAILURE() << "check_mesh: " << e;
   const auto q = mesh::assess(b.mesh, b.wall_tags);
   EXPECT_TRUE(q.all_positive);
-  for (const auto& v : mesh::violations(q, c.limits))
-    ADD_FAILURE() << c.name << " level " << c.level << ": " << v;
   for (const auto& v : mesh::violations(q))
-    std::printf("shortfall against the project thresholds: %s level %d: %s\n", c.name.c_str(),
-                c.level, v.c_str());
+    ADD_FAILURE() << c.name << " level " << c.level << ": " << v;
   std::printf(
       "%s level %d: %d cells (%d layer, %d channel, %d tri), %d surface pts, %d layers, "
       "%.2f s\n%s\n",
@@ -67,36 +59,17 @@ TEST_P(GeneratedMesh, StructureQualityAndSize) {
 INSTANTIATE_TEST_SUITE_P(
     Levels, GeneratedMesh,
     ::testing::Values(
-        Case{"naca4412_channel", "", 0, 12000, 15000, {18.5, 5.0, 5.1}},
-        Case{"naca4412_channel", "", 1, 50000, 60000, {14.5, 9.5, 4.4}},
-        Case{"naca4412_channel", "", 2, 180000, 260000, {9.0, 19.0, 8.6}},
-        Case{"naca4412_channel_rect",
-             "farfield = \"rectangle\"\n",
-             0,
-             10000,
-             16000,
-             {18.5, 5.0, 5.5}},
-        Case{"naca4412_nochannel",
-             "[mesh.channel]\nenabled = false",
-             0,
-             6000,
-             16000,
-             {16.0, 5.0, 4.4}},
-        Case{"naca4412_nochannel",
-             "[mesh.channel]\nenabled = false",
-             1,
-             25000,
-             60000,
-             {17.0, 6.7, 4.7}},
-        Case{"naca4412_sharp", "trailing_edge = \"sharp\"\n", 0, 10000, 16000, {19.2, 5.0, 5.9}},
-        Case{"naca4412_sharp", "trailing_edge = \"sharp\"\n", 1, 45000, 62000, {14.5, 9.0, 4.7}},
-        Case{"naca0012_tmr_rect",
-             "body = \"naca0012_tmr\"\nfarfield = \"rectangle\"\n",
-             0,
-             5000,
-             16000,
-             {20.0, 5.0, 5.7}},
-        Case{"naca0012_tmr", "body = \"naca0012_tmr\"\n", 1, 20000, 60000, {20.0, 5.0, 4.6}},
+        Case{"naca4412_channel", "", 0, 12000, 15000},
+        Case{"naca4412_channel", "", 1, 50000, 60000},
+        Case{"naca4412_channel", "", 2, 180000, 260000},
+        Case{"naca4412_channel_rect", "farfield = \"rectangle\"\n", 0, 10000, 16000},
+        Case{"naca4412_nochannel", "[mesh.channel]\nenabled = false", 0, 6000, 16000},
+        Case{"naca4412_nochannel", "[mesh.channel]\nenabled = false", 1, 25000, 60000},
+        Case{"naca4412_sharp", "trailing_edge = \"sharp\"\n", 0, 10000, 16000},
+        Case{"naca4412_sharp", "trailing_edge = \"sharp\"\n", 1, 45000, 62000},
+        Case{"naca0012_tmr_rect", "body = \"naca0012_tmr\"\nfarfield = \"rectangle\"\n", 0, 5000,
+             16000},
+        Case{"naca0012_tmr", "body = \"naca0012_tmr\"\n", 1, 20000, 60000},
         Case{"circle", "body = \"circle\"\n", 0, 3000, 20000},
         Case{"circle_rect", "body = \"circle\"\nfarfield = \"rectangle\"\n", 0, 3000, 20000}),
     [](const auto& info) { return info.param.name + "_level" + std::to_string(info.param.level); });
