@@ -72,6 +72,12 @@ int smooth_free_nodes(MeshInput& in, int first_free, const SmoothParams& p) {
       }
     }
   }
+  for (const auto& [k, e] : edges) {  // boundary nodes stay fixed
+    if (e[1] >= 0) continue;
+    for (int v : {static_cast<int>(k >> 32), static_cast<int>(k & 0xffffffff)}) {
+      if (v >= first_free) free_ok[v - first_free] = 0;
+    }
+  }
   std::vector<double> a(nc);
   for (int c = 0; c < nc; ++c) a[c] = area(c);
   // Local worst value of node v at its current position (areas of its star refreshed).

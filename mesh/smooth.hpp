@@ -14,13 +14,14 @@ struct SmoothParams {
   int search_sweeps = 4;    ///< sweeps of a local pattern search at the worst nodes
 };
 
-/// Moves the nodes with index >= first_free (each must belong to triangles only; quads and the
-/// other nodes stay fixed) to raise the local worst value
+/// Moves the nodes with index >= first_free that belong to triangles only and lie on no boundary
+/// edge (an edge of a single cell); every other node stays fixed. Each move raises the local worst
+/// value
 ///   q(v) = min( min_angle(t) / min_angle, max_ratio / ratio(f), max_jump / jump(f) )
 /// over the triangles t around v and the faces f of those triangles (ratio and jump as in
 /// mesh::assess). A move is made only if every triangle around v keeps a positive area and q(v)
-/// does not decrease, so no measure of mesh::assess gets worse than before the smoothing at the
-/// node's cells. Candidates: the centroid of the neighbouring nodes (Laplacian sweeps), then a
+/// does not decrease: the worst of the normalised measures around a node never gets worse (one
+/// measure may, while it stays above the worst). Candidates: the centroid of the neighbouring nodes (Laplacian sweeps), then a
 /// compass search (8 directions, step halved on failure) at the nodes whose q is below 1.
 /// Deterministic (fixed node order). Returns the number of moves made.
 int smooth_free_nodes(MeshInput& in, int first_free, const SmoothParams& p = {});
