@@ -10,7 +10,9 @@
 /// with phi > fan_angle get ceil(phi / fan_step) + 1 rays rotating from one edge normal to the
 /// other (a fan: triangles at the corner, quads above). Geometric growth with ratio r has
 /// spacings h_1 r^k; the distributions along curves use the equivalent linear size ramp
-/// h(d) = h_0 + (r - 1) d, which gives the same growth per cell.
+/// h(d) = h_0 + (r - 1) d, which gives the same growth per cell. The column tops (the layer edge)
+/// are smoothed by Taubin lambda|mu passes and the columns bend towards them away from the wall
+/// (see the comment at `column`).
 #include "mesh/boundary_layer.hpp"
 
 #include <algorithm>
@@ -230,7 +232,7 @@ LayerMesh extrude_layers(const std::vector<Vec2>& loop, const LayerParams& p) {
   // edge neither shrinks nor notches): the segment lengths of the layer edge vary gradually and
   // it has no kinks, which the triangles beyond need (they cannot split its segments). A column
   // runs from its wall point along the local ray and bends towards its top,
-  //   X_k = P + (1 - w) H_k f d + w (H_k / H_N) (Q - P),  w = H_k / H_N,
+  //   X_k = P + (1 - w) H_k f d + w^2 (Q - P),  w = H_k / H_N,
   // so the wall-normal structure near the wall is unchanged. A move that would make a cell
   // non-convex is not made.
   std::vector<std::vector<double>> Hc(nr);

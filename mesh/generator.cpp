@@ -9,7 +9,8 @@
 /// h(p) = min(h_far, min_e (|e| + g |p - m_e|)) over the edges e of the layer's outer edge
 /// (midpoints m_e), g = field_growth f, so triangles start at the layer edge spacing and grow
 /// linearly. Conformity: the outer layer loop is inserted as constrained edges and the CGAL
-/// mesher never splits them (cgal_mesher.hpp), so every layer edge is a triangle edge.
+/// mesher never splits them (cgal_mesher.hpp), so every layer edge is a triangle edge; the Steiner
+/// points are then smoothed under a quality guard (smooth.hpp).
 #include "mesh/generator.hpp"
 
 #include <cmath>
