@@ -13,6 +13,8 @@
 /// points are then smoothed under a quality guard (smooth.hpp).
 #include "mesh/generator.hpp"
 
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <functional>
 #include <map>
@@ -20,6 +22,7 @@
 #include <sstream>
 #include <stdexcept>
 
+#include "mesh/aabb.hpp"
 #include "mesh/boundary_layer.hpp"
 #include "mesh/cgal_mesher.hpp"
 #include "mesh/gmsh_io.hpp"
@@ -345,73 +348,107 @@ CellPattern pattern_of(const StructuredConfig& s) {
   return CellPattern::quads;
 }
 
-/// Splits an imported mesh 2^n-fold along each edge; with a known body the new wall nodes are
-/// moved onto it and the displacement d_w is carried into the interior along graph layers,
-/// d_v = (1 - L_v / L) mean(d_u over the neighbours u one layer nearer the wall) for the layer
-/// L_v < L = 40 of node v, so that a cell a few times thinner than the wall sagitta (the TMR grids)
-/// is not inverted; the change per layer is d_w / L.
+/// Splits an imported mesh 2^n-fold along each edge (split.hpp). With a known body the new wall
+/// nodes are moved onto it, d_w = project(x_w) - x_w (0 at the coarse wall nodes), and every
+/// interior node x within D of the split wall follows its foot point:
+///   d(x) = w(r) d_wall(foot(x)),  r = dist(x, wall) / D,  w(r) = 1 - 3 r^2 + 2 r^3 (r < 1),
+/// with d_wall linear along each wall face between its end nodes and D = kDecay max |d_w|. Nodes of
+/// one wall-normal column share their foot point and move together, so a wall cell keeps its
+/// shape however thin it is (on the split TMR grids the sagitta is 35 to 300 first-cell heights);
+/// the wall-normal gradient |dd/dn| <= 1.5 max |d_w| / D = 3% bounds the change of every cell
+/// height. Non-wall boundary nodes stay. The coarse wall nodes must lie on the body to within
+/// kMisfit max |d_w| (the faceting error the projection removes); otherwise the body is not the
+/// grid's and std::invalid_argument names mesh.import_body.
 Mesh2D split_onto_body(const Mesh2D& base, int n, const Body* body,
-                       const std::vector<std::string>& wall_tags) {
+                       const std::vector<std::string>& wall_tags, const std::string& body_name) {
   Mesh2D m = split(base, 1 << n);
   if (!body) return m;
+  constexpr double kDecay = 50.0, kMisfit = 0.05;
   const int nn = m.n_nodes();
-  std::vector<std::vector<int>> adj(nn);
-  for (const Face& f : m.faces) {
-    adj[f.n0].push_back(f.n1);
-    adj[f.n1].push_back(f.n0);
-  }
-  constexpr int kLayers = 40;
-  std::vector<int> layer(nn, -1);
   std::vector<Vec2> disp(nn, Vec2::Zero());
-  std::vector<int> front;
+  std::vector<char> fixed(nn, 0);  // boundary nodes: wall ones get their own displacement
+  for (int f = m.n_interior_faces; f < m.n_faces(); ++f)
+    fixed[m.faces[f].n0] = fixed[m.faces[f].n1] = 1;
+  std::vector<std::array<Vec2, 2>> segs;
+  std::vector<std::array<int, 2>> seg_nodes;
+  double d_max = 0.0, misfit = 0.0;
+  Vec2 misfit_at = Vec2::Zero();
   for (const std::string& w : wall_tags) {
     const int t = m.find_tag(w);
     for (int f = m.faces_begin(t); f < m.faces_end(t); ++f) {
-      for (int v : {m.faces[f].n0, m.faces[f].n1}) {
-        if (layer[v] >= 0) continue;
-        layer[v] = 0;
-        if (v >= base.n_nodes()) disp[v] = body->project(m.nodes[v]) - m.nodes[v];
-        front.push_back(v);
-      }
-    }
-  }
-  std::vector<char> boundary(nn, 0);
-  for (int f = m.n_interior_faces; f < m.n_faces(); ++f) {
-    boundary[m.faces[f].n0] = boundary[m.faces[f].n1] = 1;
-  }
-  for (int l = 1; l < kLayers && !front.empty(); ++l) {
-    std::vector<int> next;
-    for (int u : front) {
-      for (int v : adj[u]) {
-        if (layer[v] < 0 && !boundary[v]) {
-          layer[v] = l;
-          next.push_back(v);
+      const int a = m.faces[f].n0, z = m.faces[f].n1;
+      segs.push_back({m.nodes[a], m.nodes[z]});
+      seg_nodes.push_back({a, z});
+      for (const int v : {a, z}) {
+        const Vec2 d = body->project(m.nodes[v]) - m.nodes[v];
+        if (v >= base.n_nodes()) {
+          disp[v] = d;
+          d_max = std::max(d_max, d.norm());
+        } else if (d.norm() > misfit) {
+          misfit = d.norm();
+          misfit_at = m.nodes[v];
         }
       }
     }
-    for (int v : next) {
-      Vec2 sum = Vec2::Zero();
-      int k = 0;
-      for (int u : adj[v]) {
-        if (layer[u] == l - 1) sum += disp[u], ++k;
-      }
-      disp[v] = (1.0 - static_cast<double>(l) / kLayers) * sum / k;
+  }
+  if (misfit > kMisfit * d_max) {
+    std::ostringstream o;
+    o << "mesh.import_body = \"" << body_name << "\": the wall nodes of the imported mesh lie up "
+      << "to " << misfit << " from that body (at (" << misfit_at.x() << ", " << misfit_at.y()
+      << ")), more than " << kMisfit << " x the largest wall sagitta " << d_max
+      << ", so it is not the body of this grid (check mesh.naca and mesh.trailing_edge: the TMR "
+         "NACA 4412 grids need trailing_edge = \"sharp\"); allowed: \"none\" (new wall nodes on "
+         "the straight faces), \"naca\", \"naca0012_tmr\", \"circle\"";
+    throw std::invalid_argument(o.str());
+  }
+  if (d_max > 0.0) {
+    const double decay = kDecay * d_max;
+    const SegmentTree tree(segs);
+    const std::vector<Vec2> wall_disp = disp;
+    for (int v = 0; v < nn; ++v) {
+      if (fixed[v]) continue;
+      const SegmentTree::Hit h = tree.nearest(m.nodes[v]);
+      if (!(h.distance < decay)) continue;
+      const Vec2& a = segs[h.segment][0];
+      const Vec2 e = segs[h.segment][1] - a;
+      const double u = std::clamp((h.point - a).dot(e) / e.squaredNorm(), 0.0, 1.0);
+      const Vec2 dw =
+          (1.0 - u) * wall_disp[seg_nodes[h.segment][0]] + u * wall_disp[seg_nodes[h.segment][1]];
+      const double r = h.distance / decay;
+      disp[v] = (1.0 - r * r * (3.0 - 2.0 * r)) * dw;
     }
-    front = std::move(next);
   }
   MeshInput in;
   in.nodes = m.nodes;
   for (int v = 0; v < nn; ++v) in.nodes[v] += disp[v];
-  in.tags = m.tags;
-  for (int c = 0; c < m.n_cells(); ++c) {
-    in.cell_nodes.insert(in.cell_nodes.end(), m.cell_nodes.begin() + m.cell_offsets[c],
-                         m.cell_nodes.begin() + m.cell_offsets[c] + m.cell_size(c));
-    in.cell_offsets.push_back(static_cast<int>(in.cell_nodes.size()));
+  for (int c = 0; c < m.n_cells(); ++c) {  // Mesh2D::build would silently re-orient a flipped cell
+    const int b = m.cell_offsets[c], k = m.cell_size(c);
+    double a2 = 0.0;
+    for (int i = 0; i < k; ++i) {
+      a2 += cross(in.nodes[m.cell_nodes[b + i]] - in.nodes[m.cell_nodes[b]],
+                  in.nodes[m.cell_nodes[b + (i + 1) % k]] - in.nodes[m.cell_nodes[b]]);
+    }
+    if (!(a2 > 0.0)) {
+      std::ostringstream o;
+      o << "mesh.split: projecting the new wall nodes onto mesh.import_body = \"" << body_name
+        << "\" inverts the cell at (" << m.cell_centroid[c].x() << ", " << m.cell_centroid[c].y()
+        << "); use import_body = \"none\"";
+      throw std::runtime_error(o.str());
+    }
   }
+  in.tags = m.tags;
+  in.cell_nodes = m.cell_nodes;
+  in.cell_offsets = m.cell_offsets;
   for (int f = m.n_interior_faces; f < m.n_faces(); ++f) {
     in.add_boundary_edge(m.faces[f].n0, m.faces[f].n1, m.faces[f].tag);
   }
-  return Mesh2D::build(std::move(in));
+  try {
+    return Mesh2D::build(std::move(in));
+  } catch (const BuildError& e) {
+    throw std::runtime_error(
+        "mesh.split: projecting the new wall nodes onto mesh.import_body = \"" + body_name +
+        "\" broke the mesh (" + e.what() + "); use import_body = \"none\"");
+  }
 }
 
 using Factory = std::function<BuiltMesh(const MeshConfig&)>;
@@ -433,14 +470,9 @@ const std::map<std::string, Factory>& factories() {
              b.wall_tags.push_back(t);
            }
          }
-         if (c.split > 0 && b.body)
-           throw std::invalid_argument(
-               "mesh.import_body: projecting the new wall nodes of a split mesh onto the body is "
-               "not "
-               "available yet (the projection inverts the thin wall cells of the TMR grids); use "
-               "import_body = \"none\" with split, which keeps new wall nodes on the straight "
-               "faces");
-         if (c.split > 0) b.mesh = split_onto_body(b.mesh, c.split, nullptr, b.wall_tags);
+         if (c.split > 0) {
+           b.mesh = split_onto_body(b.mesh, c.split, b.body.get(), b.wall_tags, c.import_body);
+         }
          return b;
        }},
       {"rectangle",

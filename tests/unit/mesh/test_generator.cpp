@@ -75,8 +75,8 @@ INSTANTIATE_TEST_SUITE_P(
     [](const auto& info) { return info.param.name + "_level" + std::to_string(info.param.level); });
 
 // mesh.split on an imported mesh: the TMR NACA 0012 225x65 C-grid split once has 4x the cells,
-// twice the wall faces, and passes check_mesh. Projection of the new wall nodes onto the body is
-// refused with a clear error (not available yet: docs/mesh.md).
+// twice the wall faces, and passes check_mesh; without import_body the new wall nodes stay on the
+// straight faces, so the area is unchanged.
 TEST(Generator, SplitImportedTmrGrid) {
   const std::string file = std::string(BLEEDFOIL_SHARED_DIR) + "/data/tmr/naca0012_225x65.msh";
   const auto base = mesh::generate_mesh(config("body = \"file\"\nfile = \"" + file + "\"\n"));
@@ -89,14 +89,153 @@ TEST(Generator, SplitImportedTmrGrid) {
   EXPECT_EQ(b.mesh.faces_end(t) - b.mesh.faces_begin(t),
             2 * (base.mesh.faces_end(t) - base.mesh.faces_begin(t)));
   EXPECT_NEAR(b.mesh.total_area(), base.mesh.total_area(), 1e-10 * base.mesh.total_area());
-  try {
-    mesh::generate_mesh(config("body = \"file\"\nfile = \"" + file +
-                               "\"\nsplit = 1\nimport_body = \"naca0012_tmr\"\n"));
-    ADD_FAILURE() << "projected split should be refused";
-  } catch (const std::invalid_argument& e) {
-    EXPECT_NE(std::string(e.what()).find("mesh.import_body"), std::string::npos) << e.what();
-  }
 }
+
+// A body that is not the grid's is refused, naming mesh.import_body and the allowed values: the
+// TMR NACA 4412 grid has a sharp trailing edge (the default open one is 1.2e-3 off), the flat
+// plate is no NACA 0012.
+TEST(Generator, SplitRefusesABodyThatIsNotTheGrids) {
+  const std::string dir = std::string(BLEEDFOIL_SHARED_DIR) + "/data/tmr/";
+  for (const std::string& toml :
+       {"file = \"" + dir + "naca4412_113x33.msh\"\nimport_body = \"naca\"\n",
+        "file = \"" + dir + "flatplate_35x25.msh\"\nimport_body = \"naca0012_tmr\"\n"}) {
+    try {
+      mesh::generate_mesh(config("body = \"file\"\nsplit = 1\n" + toml));
+      ADD_FAILURE() << "should be refused: " << toml;
+    } catch (const std::invalid_argument& e) {
+      const std::string w = e.what();
+      EXPECT_NE(w.find("mesh.import_body"), std::string::npos) << w;
+      EXPECT_NE(w.find("\"none\""), std::string::npos) << w;
+    }
+  }
+  // The plate itself splits without a body.
+  const auto p = mesh::generate_mesh(
+      config("body = \"file\"\nsplit = 1\nfile = \"" + dir + "flatplate_35x25.msh\"\n"));
+  EXPECT_TRUE(mesh::check_mesh(p.mesh).empty());
+}
+
+struct SplitCase {
+  std::string grid, import_body, toml;
+  int split;
+  friend void PrintTo(const SplitCase& c, std::ostream* os) {
+    *os << c.grid << " import_body " << c.import_body << " split " << c.split;
+  }
+};
+
+class SplitOntoBody : public ::testing::TestWithParam<SplitCase> {};
+
+// mesh.split with import_body: every new wall node lies on the true body, the coarse nodes stay,
+// the wall is no longer the faceted coarse one (each new wall node sits at the body's distance
+// from the coarse face, 35 to 300 first-cell heights), check_mesh is clean and the quality is
+// that of the split without projection (split_onto_body in mesh/generator.cpp, docs/mesh.md).
+TEST_P(SplitOntoBody, WallNodesOnTheBodyAndNoCellInverts) {
+  const SplitCase& c = GetParam();
+  const std::string head = "body = \"file\"\nfile = \"" + std::string(BLEEDFOIL_SHARED_DIR) +
+                           "/data/tmr/" + c.grid + ".msh\"\n" + c.toml;
+  const auto base = mesh::generate_mesh(config(head));
+  const std::string split = "split = " + std::to_string(c.split) + "\n";
+  auto t0 = std::chrono::steady_clock::now();
+  const auto flat =
+      mesh::generate_mesh(config(head + split + "import_body = \"none\"\n"));  // straight faces
+  const double secs0 = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  t0 = std::chrono::steady_clock::now();
+  const auto b =
+      mesh::generate_mesh(config(head + split + "import_body = \"" + c.import_body + "\"\n"));
+  const double secs = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  ASSERT_TRUE(b.body);
+  const mesh::Mesh2D& m = b.mesh;
+  const int nsub = 1 << c.split;
+  ASSERT_EQ(m.n_cells(), nsub * nsub * base.mesh.n_cells());
+  ASSERT_EQ(m.n_nodes(), flat.mesh.n_nodes());
+  for (const auto& e : mesh::check_mesh(m)) ADD_FAILURE() << "check_mesh: " << e;
+  const auto q = mesh::assess(m, b.wall_tags), q0 = mesh::assess(flat.mesh, flat.wall_tags),
+             qb = mesh::assess(base.mesh, base.wall_tags);
+  EXPECT_TRUE(q.all_positive);
+  EXPECT_GT(q.min_area, 0.0);
+
+  // New wall nodes of base face f are base.n_nodes() + f (nsub - 1) + k - 1 (split.hpp order).
+  const int tw = base.mesh.find_tag("wall");
+  double on_body = 0.0, offset_max = 0.0, sag_max = 0.0, sag_err = 0.0;
+  int faces_checked = 0;
+  for (int f = base.mesh.faces_begin(tw); f < base.mesh.faces_end(tw); ++f) {
+    const mesh::Vec2 a = base.mesh.nodes[base.mesh.faces[f].n0];
+    const mesh::Vec2 z = base.mesh.nodes[base.mesh.faces[f].n1];
+    EXPECT_EQ(m.nodes[base.mesh.faces[f].n0], a);  // coarse nodes stay
+    const mesh::Vec2 u = (z - a).normalized();
+    const auto off = [&](const mesh::Vec2& p) {
+      return std::abs((p - a).x() * u.y() - (p - a).y() * u.x());
+    };
+    // Sagitta of the body arc over this face, sampled between the end nodes' parameters.
+    // (A sharp trailing edge is both t = 0 and t = 1 of piece 0: its two faces are skipped.)
+    const auto la = b.body->locate(a), lz = b.body->locate(z);
+    const bool arc = la.piece == lz.piece && std::abs(lz.t - la.t) < 0.25;
+    double sag = 0.0;
+    if (arc) {
+      for (int i = 1; i < 200; ++i)
+        sag = std::max(sag, off(b.body->point(la.piece, la.t + (lz.t - la.t) * i / 200.0)));
+    }
+    for (int k = 1; k < nsub; ++k) {
+      const mesh::Vec2& p = m.nodes[base.mesh.n_nodes() + f * (nsub - 1) + k - 1];
+      EXPECT_NEAR((p - (a + (static_cast<double>(k) / nsub) * (z - a))).dot(u), 0.0,
+                  1e-2 * (z - a).norm());  // still spread along the face
+      on_body = std::max(on_body, (b.body->project(p) - p).norm());
+      offset_max = std::max(offset_max, off(p));
+      if (2 * k == nsub && arc) {  // mid node: at the arc's sagitta (of the largest, see below)
+        sag_err = std::max(sag_err, std::abs(off(p) - sag));
+        ++faces_checked;
+      }
+    }
+    sag_max = std::max(sag_max, sag);
+  }
+  EXPECT_LT(on_body, 1e-12);
+  EXPECT_GT(faces_checked, 50);
+  // (to 2% of the largest: the mid node of an arc with varying curvature, e.g. around the 4412's
+  // inflection, is not the arc's farthest point from the chord; 0.4% on the 0012 grids)
+  EXPECT_LT(sag_err, 0.02 * sag_max);
+  EXPECT_NEAR(offset_max, sag_max, 0.05 * sag_max);
+  EXPECT_GT(offset_max, 10.0 * q.first_height_min);  // the faceting error was the larger one
+
+  // Quality: that of the unprojected split (same topology), cell by cell within a few percent.
+  EXPECT_GE(q.quad_min_angle, q0.quad_min_angle - 0.5);
+  EXPECT_LE(q.quad_max_angle, q0.quad_max_angle + 0.5);
+  EXPECT_LE(q.max_area_ratio, 1.05 * q0.max_area_ratio);
+  EXPECT_GE(q.first_height_min, 0.9 * q0.first_height_min);
+  EXPECT_GE(q.min_area, 0.9 * q0.min_area);
+  double r_lo = 1e300, r_hi = 0.0;
+  for (int i = 0; i < m.n_cells(); ++i) {
+    r_lo = std::min(r_lo, m.cell_area[i] / flat.mesh.cell_area[i]);
+    r_hi = std::max(r_hi, m.cell_area[i] / flat.mesh.cell_area[i]);
+  }
+  EXPECT_GT(r_lo, 0.9);
+  EXPECT_LT(r_hi, 1.1);
+  std::printf(
+      "%s split %d: %d cells, %.2f s (unprojected %.2f s); new wall nodes off the body <= %.1e, "
+      "off the coarse faces "
+      "<= %.3e (sagitta %.3e, mid-node error <= %.2f%% of it); first-cell h %.3e (base %.3e, "
+      "unprojected "
+      "%.3e); min area %.3e (unprojected %.3e); quad angles %.2f..%.2f (unprojected %.2f..%.2f); "
+      "area ratio %.3f (unprojected %.3f); cell area / unprojected %.4f..%.4f\n",
+      c.grid.c_str(), c.split, m.n_cells(), secs, secs0, on_body, offset_max, sag_max,
+      100 * sag_err / sag_max, q.first_height_min, qb.first_height_min, q0.first_height_min,
+      q.min_area, q0.min_area, q.quad_min_angle, q.quad_max_angle, q0.quad_min_angle,
+      q0.quad_max_angle, q.max_area_ratio, q0.max_area_ratio, r_lo, r_hi);
+}
+
+// The TMR NACA 4412 grids fit the closed-trailing-edge 4412 to 4e-8.
+const char* const kSharp4412 = "naca = \"4412\"\ntrailing_edge = \"sharp\"\n";
+
+INSTANTIATE_TEST_SUITE_P(Generator, SplitOntoBody,
+                         ::testing::Values(SplitCase{"naca0012_225x65", "naca0012_tmr", "", 1},
+                                           SplitCase{"naca0012_225x65", "naca0012_tmr", "", 2},
+                                           SplitCase{"naca0012_113x33", "naca0012_tmr", "", 1},
+                                           SplitCase{"naca0012_113x33", "naca0012_tmr", "", 2},
+                                           SplitCase{"naca4412_225x65", "naca", kSharp4412, 1},
+                                           SplitCase{"naca4412_225x65", "naca", kSharp4412, 2},
+                                           SplitCase{"naca4412_113x33", "naca", kSharp4412, 2}),
+                         [](const auto& info) {
+                           return "SplitImportedTmrGridProjectsWallNodes_" + info.param.grid +
+                                  "_split" + std::to_string(info.param.split);
+                         });
 
 TEST(Generator, ChannelTagsAndGeometry) {
   const auto b = mesh::generate_mesh(config("level = 0"));
