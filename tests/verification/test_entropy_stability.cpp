@@ -7,13 +7,14 @@
 // eigenvalues with Re > 0 localized at single triangles (at this flow direction near (0.55,
 // -0.065) and (0.013, -0.05), growth rates about 6 and 14 per time unit); the same mode made the
 // density of cell 6291 of the level-0 mesh collapse in the NACA 4412 runs. With the vertex
-// stencil (the default) there is none.
+// stencil (the default) there is none. Those modes sat at badly shaped triangles of the layer
+// edge: on the smoothed mesh (session 9, triangles >= 30 deg) the face stencil damps too.
 //
 // Measured (BDF1, dt = 0.03, perturbation 1e-4 in the cells within 1.5 chords of mid-chord): with
-// the vertex stencil the largest |rho - 1| falls to 4.0e-5 in 25 steps (t = 0.75); with the face
-// stencil it grows to 7.3e-3 after 11 steps and 0.128 after 16 (the run stops at 1000x). The
-// thresholds (below the initial value; above 100x the initial value) leave wide margins on both
-// sides: the decision is about the sign of the growth rate, not its size.
+// the vertex stencil the largest |rho - 1| falls to 3.6e-5 in 25 steps (t = 0.75), with the face
+// stencil to 4.2e-5; on the session-8 mesh the face stencil grew to 7.3e-3 after 11 steps and
+// 0.128 after 16. The threshold (below the initial value) is about the sign of the growth rate,
+// not its size.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -39,9 +40,13 @@ struct Growth {
   int worst_cell = -1;
 };
 
-Growth entropy_perturbation_growth(flow::GradientStencil stencil) {
+mesh::Mesh2D level0_mesh() {
   auto mcfg = core::Config::parse("[mesh]\nlevel = 0\n", "test.toml");
-  mesh::BuiltMesh b = mesh::generate_mesh(mesh::parse_mesh_config(mcfg.root().sub("mesh", "mesh")));
+  return mesh::generate_mesh(mesh::parse_mesh_config(mcfg.root().sub("mesh", "mesh"))).mesh;
+}
+
+Growth entropy_perturbation_growth(flow::GradientStencil stencil, mesh::Mesh2D mesh,
+                                   mesh::Vec2 centre = {0.5, 0.0}) {
   auto fcfg = core::Config::parse("[flow]\nphysics = \"euler\"\nmach = 0.2\nalpha_deg = 0.0\n",
                                   "test.toml");
   const flow::FlowConfig flow = flow::parse_flow_config(fcfg.root().sub("flow", "flow"));
@@ -49,9 +54,9 @@ Growth entropy_perturbation_growth(flow::GradientStencil stencil) {
   flow::NumericsConfig num = flow::parse_numerics_config(ncfg.root().sub("numerics", "numerics"));
   num.gradient_stencil = stencil;
   std::vector<std::unique_ptr<flow::BoundaryCondition>> bcs;
-  for (std::size_t t = 0; t < b.mesh.tags.size(); ++t)
+  for (std::size_t t = 0; t < mesh.tags.size(); ++t)
     bcs.push_back(flow::make_boundary_condition("type = \"farfield\"", flow));
-  flow::FiniteVolume fv(b.mesh, flow, num, std::move(bcs));
+  flow::FiniteVolume fv(mesh, flow, num, std::move(bcs));
 
   const int nc = fv.n_cells(), nv = fv.n_var();
   Eigen::VectorXd W;
@@ -60,8 +65,7 @@ Growth entropy_perturbation_growth(flow::GradientStencil stencil) {
   std::uniform_real_distribution<double> unit(-1.0, 1.0);
   const double amplitude = 1e-4;
   for (int c = 0; c < nc; ++c)
-    if ((b.mesh.cell_centroid[c] - mesh::Vec2(0.5, 0.0)).norm() < 1.5)
-      W[c * nv] *= 1.0 + amplitude * unit(rng);
+    if ((mesh.cell_centroid[c] - centre).norm() < 1.5) W[c * nv] *= 1.0 + amplitude * unit(rng);
   Eigen::VectorXd U0;
   fv.to_conservative_field(W, U0);
 
@@ -80,7 +84,7 @@ Growth entropy_perturbation_growth(flow::GradientStencil stencil) {
   opt.dt = 0.03;
   opt.newton = flow::SteadyOptions::unsteady_defaults();
   opt.newton.residual_floor = 0.0;
-  flow::BdfIntegrator integ(fv, b.mesh, opt, {});
+  flow::BdfIntegrator integ(fv, mesh, opt, {});
   integ.initialize(0.0, U0);
   Growth g;
   g.initial = max_density_deviation(U0, nullptr);
@@ -101,12 +105,16 @@ Growth entropy_perturbation_growth(flow::GradientStencil stencil) {
 }  // namespace
 
 TEST(EntropyStability, VertexStencilDampsPerturbations) {
-  const Growth g = entropy_perturbation_growth(flow::GradientStencil::vertex);
+  const Growth g = entropy_perturbation_growth(flow::GradientStencil::vertex, level0_mesh());
   EXPECT_LT(g.final, g.initial);
 }
 
-TEST(EntropyStability, FaceStencilHasAGrowingMode) {
-  // Documents why the face stencil is not the default (and that the measurement above can fail).
-  const Growth g = entropy_perturbation_growth(flow::GradientStencil::face);
-  EXPECT_GT(g.final, 100.0 * g.initial);
+TEST(EntropyStability, FaceStencilDampsPerturbationsOnTheSmoothedMesh) {
+  // The face stencil grew on the level-0 mesh of session 8 (triangles down to 18.75 deg at the
+  // layer edge: 1e-4 -> 0.128 in 16 steps at cell 6664). Since the layer edge and the Steiner
+  // points are smoothed it decays there too (1e-4 -> 4.2e-5 in 25 steps, measured 2026-12-17), so
+  // the growing modes need badly shaped triangles. The vertex stencil stays the default: it does
+  // not depend on the mesh being good (MMS orders in docs/numerics-steady.md section 8).
+  const Growth g = entropy_perturbation_growth(flow::GradientStencil::face, level0_mesh());
+  EXPECT_LT(g.final, g.initial);
 }
