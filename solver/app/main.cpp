@@ -4,12 +4,13 @@
 // 1. parse the command line (CLI11 sub-commands);
 // 2. hand over to the sub-command, which loads and validates the case, builds what it needs and
 //    writes its outputs;
-// 3. map errors to exit codes (2: invalid input, 3: run failure).
+// 3. map errors to exit codes (2: invalid input, the command line included; 3: run failure).
 #include <CLI/CLI.hpp>
 #include <iostream>
 
 #include "bleedfoil_version.hpp"
 #include "solver/app/commands.hpp"
+#include "solver/app/threads.hpp"
 
 int main(int argc, char** argv) {
   CLI::App cli{"bleedfoil: bleed-channel airfoil, RANS-SA on a moving mesh, adaptive flow control"};
@@ -35,6 +36,10 @@ int main(int argc, char** argv) {
   run->add_option("--out", o.out_dir, "Run directory (default: runs/<case name>)");
   run->add_option("--set", o.overrides, "Override a key: key.path=value (repeatable)");
   run->add_option("--restart", restart, "Continue a run from this checkpoint.h5");
+  int threads = 0;
+  run->add_option("--threads", threads,
+                  "OpenMP threads of the assembly (default: OMP_NUM_THREADS if set, else 1)")
+      ->check(CLI::Range(1, 1024));
 
   auto* control =
       cli.add_subcommand("control", "Close a controller loop around a discrete-time plant");
@@ -49,11 +54,21 @@ int main(int argc, char** argv) {
 
   auto* lo = cli.add_subcommand("list-outputs", "Print every history column with its meaning");
 
-  CLI11_PARSE(cli, argc, argv);
+  try {
+    cli.parse(argc, argv);
+  } catch (const CLI::Success& e) {  // --help, --version
+    return cli.exit(e);
+  } catch (const CLI::ParseError& e) {
+    cli.exit(e);  // prints the message and the usage hint
+    return 2;     // invalid input, like a bad config
+  }
 
   if (*check) return app::cmd_check(o);
   if (*mesh) return app::cmd_mesh(o);
-  if (*run) return app::cmd_run(o, restart);
+  if (*run) {
+    std::cout << app::describe(app::configure_threads(threads)) << "\n";
+    return app::cmd_run(o, restart);
+  }
   if (*control) return app::cmd_control(o);
   if (*cdoc) return app::cmd_config_doc(doc_out);
   if (*lo) return app::cmd_list_outputs();

@@ -4,7 +4,7 @@ set -u
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
 passes=0; fails=0
-for f in "$src"/cases/naca4412-bleed/*.toml "$src"/cases/verification/*.toml; do
+for f in "$src"/cases/naca4412-bleed/*.toml "$src"/cases/verification/*.toml "$src"/cases/peer/*.toml; do
   [ -f "$f" ] && grep -q "^\[case\]" "$f" || continue
   if out=$("$bin" check "$f" 2>&1); then passes=$((passes+1)); else echo "FAIL check $f"; echo "$out" | tail -3; fails=$((fails+1)); fi
 done

@@ -33,6 +33,9 @@ printf '%s\n' "$good" >"$tmp/good.toml"
 expect bad_set "--set case: expected key.path=value" -- "$bin" mesh "$tmp/good.toml" --set case --out "$tmp/out"
 expect set_unknown "--set case.nam=x: case.nam: unknown key (did you mean 'name'?)" -- "$bin" run "$tmp/good.toml" --set case.nam=x --out "$tmp/out"
 full="$2/cases/naca4412-bleed/quick-open.toml"
+expect bad_threads "--threads: Value 0 not in range 1 to 1024" -- "$bin" run "$full" --threads 0 --out "$tmp/out"
+expect unknown_option "The following arguments were not expected: 2 --thread" -- "$bin" run "$full" --thread 2 --out "$tmp/out"
+expect unknown_command "A subcommand is required" -- "$bin" frob
 expect out_of_range "--set mesh.level=9: mesh.level: value 9 is out of range; allowed: [0, 3]" -- "$bin" mesh "$full" --set mesh.level=9 --out "$tmp/out"
 expect bad_choice "flow.physics: unknown value \"ranse\"" -- "$bin" check "$full" --set flow.physics=ranse
 expect unmapped_tag "channel_aft" -- "$bin" check "$full" --set bc.channel_aft.type=wal
