@@ -24,7 +24,7 @@ build=${BLEEDFOIL_VERIFY_BUILD:-$here/build-verify}
 docs=$here/docs/verification
 export OPENBLAS_NUM_THREADS=1
 
-studies=(mms)
+studies=(mms cylinder)
 
 # --- studies ------------------------------------------------------------------------------------
 study_mms() {
@@ -51,6 +51,24 @@ MmsOrderSa.DISABLED_DensityAndPressureReachTheIssueTargetOnQuads)."
     "$build/tests/test_verification" --gtest_filter=MmsStudy.*)
   report=(/usr/bin/python3 "$here/tools/verify_mms.py" "$out/results.csv" --out "$out/section.md"
     --figures "$out" --figure-link "verification/mms/")
+}
+
+study_cylinder() {
+  title="Laminar cylinder at Re = 100: vortex shedding"
+  about="Laminar Navier-Stokes at M = 0.2, Re = 100 on the diameter, constant viscosity, impulsive
+start, BDF2 with the default Newton rule; far-field circle at 50 D (\`cases/verification/cylinder_re100.toml\`).
+Two meshes (levels 0 and 1 of the generator: quad layers from 0.004 D / 0.002 D, triangles
+outside) and two time steps (0.1 and 0.05 D/U), 200 time units each. Strouhal number from the
+zero crossings of CL over the last 10 periods, mean CD and the CL amplitude over the same periods
+(\`tools/verify_cylinder.py\`). Reference: Park, Kwon & Choi, KSME Int. J. 12(6):1200-1205, 1998
+(St 0.165, CD 1.33, CL amplitude 0.33); issue 4 asks for St within 2 %, CD and CL amplitude
+within 5 %."
+  targets=(bleedfoil)
+  inputs=("$build/bleedfoil" "$here/cases/verification/cylinder_re100.toml"
+    "$here/tools/cylinder_study.sh" "$here/tools/verify_cylinder.py")
+  run=(bash "$here/tools/cylinder_study.sh" "$out/runs" "$build/bleedfoil")
+  report=(/usr/bin/python3 "$here/tools/verify_cylinder.py" "$out/runs/l0-dt0.1"
+    "$out/runs/l0-dt0.05" "$out/runs/l1-dt0.1" "$out/runs/l1-dt0.05" --out "$out/section.md")
 }
 
 # --- driver -------------------------------------------------------------------------------------
