@@ -25,7 +25,10 @@ TOL = {"St": 0.02, "CD": 0.05, "CL_amp": 0.05}
 
 
 def analyse(run, periods):
-    rows = list(csv.DictReader(open(f"{run}/history.csv")))
+    try:
+        rows = list(csv.DictReader(open(f"{run}/history.csv")))
+    except OSError as e:
+        return dict(run=run, t_end=float("nan"), error=f"no history: {e.strerror} ({run}/history.csv)")
     t = np.array([float(r["Cur_Time"]) for r in rows])
     cl = np.array([float(r["CL"]) for r in rows])
     cd = np.array([float(r["CD"]) for r in rows])
