@@ -21,9 +21,9 @@ struct SmoothParams {
 /// over the triangles t around v and the faces f of those triangles (ratio and jump as in
 /// mesh::assess). A move is made only if every triangle around v keeps a positive area and q(v)
 /// does not decrease: the worst of the normalised measures around a node never gets worse (one
-/// measure may, while it stays above the worst). Candidates: the centroid of the neighbouring nodes (Laplacian sweeps), then a
-/// compass search (8 directions, step halved on failure) at the nodes whose q is below 1.
-/// Deterministic (fixed node order). Returns the number of moves made.
+/// measure may, while it stays above the worst). Candidates: the centroid of the neighbouring nodes
+/// (Laplacian sweeps), then a compass search (8 directions, step halved on failure) at the nodes
+/// whose q is below 1. Deterministic (fixed node order). Returns the number of moves made.
 int smooth_free_nodes(MeshInput& in, int first_free, const SmoothParams& p = {});
 
 }  // namespace mesh

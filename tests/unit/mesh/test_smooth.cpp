@@ -9,8 +9,9 @@
 
 namespace {
 
-/// A row of quads (height 1 / n) under a triangulated n x n grid, all on x in [0, 1]. Node order: the boundary and quad nodes first, then the interior triangle nodes
-/// (returned in first_free), which are displaced by a deterministic pattern.
+/// A row of quads (height 1 / n) under a triangulated n x n grid, all on x in [0, 1]. Node order:
+/// the boundary and quad nodes first, then the interior triangle nodes (returned in first_free),
+/// which are displaced by a deterministic pattern.
 mesh::MeshInput sample(int n, int& first_free) {
   mesh::MeshInput in;
   std::vector<int> id((n + 1) * (n + 2), -1);
