@@ -1,13 +1,12 @@
 #!/usr/bin/env bash
 # The laminar cylinder at Re = 100 on two meshes (levels 0 and 1) and two time steps (0.1, 0.05):
 # four runs of cases/verification/cylinder_re100.toml into OUT/l<level>-dt<dt>/, two at a time
-# (one thread each). tools/verify_cylinder.py reads them (tools/verify.sh cylinder does both).
+# (one thread each, bleedfoil's default). tools/verify_cylinder.py reads them (tools/verify.sh cylinder does both).
 #   tools/cylinder_study.sh OUT [BINARY]
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 out=${1:?usage: tools/cylinder_study.sh OUT [BINARY]}
 bin=${2:-$here/build/bleedfoil}
-export OMP_NUM_THREADS=1 OPENBLAS_NUM_THREADS=1
 run() {  # run LEVEL DT
   local d=$out/l$1-dt$2
   "$bin" run "$here/cases/verification/cylinder_re100.toml" --out "$d" \

@@ -58,7 +58,6 @@ while [ $# -gt 0 ]; do
   esac
 done
 [ ${#meshes[@]} -gt 0 ] || meshes=(small)
-export OPENBLAS_NUM_THREADS=1
 dirs=()
 for m in "${meshes[@]}"; do
   d=$out/$m-t$threads
