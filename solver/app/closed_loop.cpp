@@ -91,6 +91,15 @@ InitialConfig InitialConfig::parse(core::Section s) {
   c.checkpoint = s.file("checkpoint", "", false,
                         "Checkpoint of from_case (relative to this file); empty: "
                         "<parent of --out>/<its case.name>/checkpoint.h5");
+  c.mesh = s.choice(
+      "mesh", {"same", "interpolate"}, std::string("same"),
+      "same: from_case runs on this case's mesh (equal [mesh] sections) and its final state is "
+      "used as it is; interpolate: from_case may use another mesh (another level) and its final "
+      "state is interpolated onto this mesh (second-order reconstruction at the cell centroids; "
+      "the first time steps remove the interpolation error)");
+  if (c.from_case.empty() && c.mesh != "same")
+    s.fail("mesh", "needs from_case (the case whose flow is interpolated)",
+           "set initial.from_case");
   if (c.from_case.empty() && !c.checkpoint.empty())
     s.fail("checkpoint", "needs from_case (the case that produced it)", "set initial.from_case");
   s.finish();

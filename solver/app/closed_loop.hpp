@@ -50,6 +50,10 @@ struct InitialConfig {
   std::filesystem::path from_case;
   /// Its checkpoint; empty: <parent of this run's output directory>/<its case.name>/checkpoint.h5.
   std::filesystem::path checkpoint;
+  /// "same": from_case runs on this case's mesh (its [mesh] section must be equal) and its
+  /// state is taken as it is; "interpolate": from_case may use another mesh (e.g. another
+  /// level) and its final state is interpolated onto this one (flow::transfer_state).
+  std::string mesh = "same";
   core::SourcePos where;  ///< position of from_case (for errors found later)
   static InitialConfig parse(core::Section s);
 };

@@ -21,6 +21,7 @@
 #include "solver/io/checkpoint.hpp"
 #include "solver/numerics/channel_diagnostics.hpp"
 #include "solver/numerics/probe.hpp"
+#include "solver/numerics/transfer.hpp"
 #include "solver/time/bdf.hpp"
 
 namespace app {
@@ -171,32 +172,65 @@ void restore_factorization(flow::BdfIntegrator& integ, const io::Checkpoint& ck,
 /// The developed flow a case starts from ([initial]): the final checkpoint of the case
 /// `initial.from_case`, produced here first (in its own run directory, a sibling of `out`) when
 /// it is missing or incomplete. Returns the checkpoint and its file name.
-std::pair<io::Checkpoint, std::string> initial_state(const Case& c,
-                                                     const std::filesystem::path& out,
-                                                     io::CheckpointExpectations ex) {
+struct InitialFlow {
+  io::Checkpoint ck;
+  std::string file;
+  /// With initial.mesh = "interpolate": the producing case and its mesh and discretization
+  /// (the state in ck lives there).
+  std::unique_ptr<Case> prod;
+  std::unique_ptr<RunContext> source;
+};
+
+InitialFlow initial_state(const Case& c, const std::filesystem::path& out,
+                          io::CheckpointExpectations ex) {
   const InitialConfig& in = c.initial;
-  Case prod = load_case(in.from_case.string(), {});
+  const bool interpolate = in.mesh == "interpolate";
+  auto prod_owner = std::make_unique<Case>(load_case(in.from_case.string(), {}));
+  Case& prod = *prod_owner;
   auto refuse = [&](const std::string& why) {
-    throw core::ConfigError(in.where, "initial.from_case",
-                            fmt::format("{}: {}", in.from_case.string(), why),
-                            "an unsteady case without [control] on the same mesh, flow, numerics "
-                            "and boundary conditions");
+    throw core::ConfigError(
+        in.where, "initial.from_case", fmt::format("{}: {}", in.from_case.string(), why),
+        interpolate ? "an unsteady case without [control] with the same flow, "
+                      "numerics and boundary conditions"
+                    : "an unsteady case without [control] on the same mesh, flow, "
+                      "numerics and boundary conditions (or initial.mesh = "
+                      "\"interpolate\" for another mesh)");
   };
   if (prod.info.mode != "unsteady") refuse("is not an unsteady case");
   if (prod.controller) refuse("has a [control] section (its mesh moves)");
-  if (!prod.initial.from_case.empty()) refuse("has an [initial] section of its own");
+  // A producer may start from a case of its own (level 1 from the interpolated level-0 flow);
+  // the chain is produced depth first, each run in its own sibling directory.
+  static thread_local int depth = 0;
+  if (!prod.initial.from_case.empty() && depth >= 4)
+    refuse("starts a chain of more than 4 initial states (a cycle of from_case?)");
   for (const char* sec : {"mesh", "flow", "numerics", "bc"})
-    if (io::config_sections_hash(c.config.resolved(), {sec}) !=
-        io::config_sections_hash(prod.config.resolved(), {sec}))
+    if ((!interpolate || std::string_view(sec) != "mesh") &&
+        io::config_sections_hash(c.config.resolved(), {sec}) !=
+            io::config_sections_hash(prod.config.resolved(), {sec}))
       refuse(fmt::format("its [{}] section differs from this case's", sec));
   const std::filesystem::path file =
       in.checkpoint.empty() ? out.parent_path() / prod.info.name / "checkpoint.h5" : in.checkpoint;
   const long n_prod = std::lround(prod.time.t_end / prod.time.dt);
+  std::unique_ptr<RunContext> source;
+  if (interpolate) {  // the checkpoint belongs to the producer's mesh
+    source = std::make_unique<RunContext>(prod, file.parent_path());
+    const mesh::Mesh2D& m = source->built.mesh;
+    ex = io::CheckpointExpectations{};
+    ex.n_cells = m.n_cells();
+    ex.n_nodes = m.n_nodes();
+    ex.n_faces = m.n_faces();
+    ex.n_var = source->fv->n_var();
+    ex.mesh_hash = m.hash();
+    ex.preconditioner_values = source->fv->pattern().values().size();
+  }
+  auto result = [&](io::Checkpoint ck) {
+    return InitialFlow{std::move(ck), file.string(), std::move(prod_owner), std::move(source)};
+  };
   ex.case_hash = io::config_sections_hash(prod.config.resolved(), io::case_hash_sections);
   bool exists = std::filesystem::exists(file);
   if (exists) {
     const io::Checkpoint ck = io::read_checkpoint(file.string(), ex);
-    if (ck.step >= n_prod) return {ck, file.string()};
+    if (ck.step >= n_prod) return result(ck);
   }
   if (file.filename() != "checkpoint.h5")
     refuse(fmt::format("its checkpoint {} is {}; produce it with: bleedfoil run {} --out {}",
@@ -212,7 +246,15 @@ std::pair<io::Checkpoint, std::string> initial_state(const Case& c,
            << bleedfoil_version() << ")\n"
            << toml::toml_formatter{prod.config.resolved()} << "\n";
   io::write_text_atomic(dir / "case.toml", resolved.str());
-  const int rc = run_unsteady(prod, dir, exists ? file.string() : std::string());
+  ++depth;
+  int rc = 0;
+  try {
+    rc = run_unsteady(prod, dir, exists ? file.string() : std::string());
+  } catch (...) {
+    --depth;
+    throw;
+  }
+  --depth;
   if (rc != 0)
     throw std::runtime_error(fmt::format("initial state: the run of {} failed (exit code {})",
                                          in.from_case.string(), rc));
@@ -222,7 +264,57 @@ std::pair<io::Checkpoint, std::string> initial_state(const Case& c,
         fmt::format("initial state: {} stopped at step {} of {}", file.string(), ck.step, n_prod));
   std::cout << fmt::format("initial state: {} done; back to {}\n", in.from_case.string(),
                            c.info.name);
-  return {ck, file.string()};
+  return result(std::move(ck));
+}
+
+/// initial.mesh = "interpolate": the producer's final state, on its fixed mesh, transferred to
+/// this case's cell centroids (flow::transfer_state); a single time level, so the first step is
+/// BDF1 as from the freestream.
+void start_interpolated(const InitialFlow& init, RunContext& ctx, const Case& c, double u0,
+                        flow::BdfIntegrator& integ) {
+  RunContext& src = *init.source;
+  const flow::BdfLevels& lv = init.ck.levels;
+  double dx = 0.0;
+  for (std::size_t i = 0; i < lv.x.size(); ++i)
+    dx = std::max(dx, (lv.x[i] - src.built.mesh.nodes[i]).norm());
+  if (dx > 1e-12)
+    throw io::CheckpointError(fmt::format(
+        "{}: its mesh is deformed (nodes up to {:.3g} chords off its case's mesh); the initial "
+        "flow must come from a run with a fixed mesh",
+        init.file, dx));
+  if (u0 != 0.0)
+    throw core::ConfigError(c.initial.where, "initial.mesh",
+                            fmt::format("interpolation starts on the undeformed mesh, but the "
+                                        "channel input at t = 0 is u = {}",
+                                        u0),
+                            "control.u_init = 0 with initial.mesh = \"interpolate\"");
+  int bad = -1;
+  if (!src.fv->admissible(lv.U, &bad))
+    throw io::CheckpointError(fmt::format("{}: its state is not admissible at {}", init.file,
+                                          src.fv->describe_cell(bad)));
+  flow::TransferReport rep;
+  const Eigen::VectorXd U = flow::transfer_state(*src.fv, lv.U, *ctx.fv, &rep);
+  // Up to 2 % of the centroids may lie beyond the source's polygonal boundaries (curved walls
+  // and far field of the finer mesh); more means the meshes do not cover the same domain.
+  if (rep.outside > 0.02 * rep.cells)
+    throw core::ConfigError(
+        c.initial.where, "initial.mesh",
+        fmt::format("{} of this mesh's {} cell centroids lie outside the mesh of {} (largest "
+                    "gap {:.3g} chords at {}): the two meshes do not cover the same domain",
+                    rep.outside, rep.cells, c.initial.from_case.string(), rep.max_outside_gap,
+                    ctx.fv->describe_cell(rep.max_outside_cell)),
+        "a from_case on the same geometry, or initial.mesh = \"same\"");
+  if (!ctx.fv->admissible(U, &bad))
+    throw io::CheckpointError(
+        fmt::format("{}: its state interpolated onto this mesh is not "
+                    "admissible at {}",
+                    init.file, ctx.fv->describe_cell(bad)));
+  integ.initialize(0.0, U);
+  std::cout << fmt::format(
+      "initial state: {} (its t = {}, {} cells) interpolated onto this mesh's {} cells ({} "
+      "centroids outside its mesh took the nearest cell, largest gap {:.3g}); started at t = 0\n",
+      init.file, init.ck.time, src.built.mesh.n_cells(), rep.cells, rep.outside,
+      rep.max_outside_gap);
 }
 
 }  // namespace
@@ -338,26 +430,34 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
                                  ? std::string()
                                  : "; the kept preconditioner factorization rebuilt from it");
   } else if (!c.initial.from_case.empty()) {
-    const auto [ck, file] = initial_state(c, out, expectations(0));
-    check_admissible(ck, file);
-    flow::BdfLevels lv = ck.levels;
-    // The developed flow, on the mesh at the initial input: times count from 0 in this run.
-    const double h0 = plunge ? amplitude(loop ? loop->input_at(0.0) : 0.0) : 0.0;
-    std::vector<mesh::Vec2> x0 = x_ref;
-    if (plunge) plunge->positions(h0, x0);
-    double dx = 0.0;
-    for (std::size_t i = 0; i < x0.size(); ++i)
-      dx = std::max(dx, (lv.x[i] - x0[i]).norm() +
-                            (lv.has_previous ? (lv.x_previous[i] - x0[i]).norm() : 0.0));
-    if (dx > 1e-12)
-      throw io::CheckpointError(fmt::format(
-          "{}: its mesh is deformed (nodes up to {:.3g} chords off this case's initial mesh); "
-          "the initial flow must come from a run with a fixed channel",
-          file, dx));
-    lv.time = 0.0;
-    lv.step = 0;
-    integ.restore(lv);
-    std::cout << fmt::format("initial state: {} (its t = {}), restarted at t = 0\n", file, ck.time);
+    InitialFlow init = initial_state(c, out, expectations(0));
+    const io::Checkpoint& ck = init.ck;
+    const std::string& file = init.file;
+    if (init.source) {
+      start_interpolated(init, ctx, c, plunge != nullptr && loop ? loop->input_at(0.0) : 0.0,
+                         integ);
+    } else {
+      check_admissible(ck, file);
+      flow::BdfLevels lv = ck.levels;
+      // The developed flow, on the mesh at the initial input: times count from 0 in this run.
+      const double h0 = plunge ? amplitude(loop ? loop->input_at(0.0) : 0.0) : 0.0;
+      std::vector<mesh::Vec2> x0 = x_ref;
+      if (plunge) plunge->positions(h0, x0);
+      double dx = 0.0;
+      for (std::size_t i = 0; i < x0.size(); ++i)
+        dx = std::max(dx, (lv.x[i] - x0[i]).norm() +
+                              (lv.has_previous ? (lv.x_previous[i] - x0[i]).norm() : 0.0));
+      if (dx > 1e-12)
+        throw io::CheckpointError(fmt::format(
+            "{}: its mesh is deformed (nodes up to {:.3g} chords off this case's initial mesh); "
+            "the initial flow must come from a run with a fixed channel",
+            file, dx));
+      lv.time = 0.0;
+      lv.step = 0;
+      integ.restore(lv);
+      std::cout << fmt::format("initial state: {} (its t = {}), restarted at t = 0\n", file,
+                               ck.time);
+    }
   }
   HistoryWriter hist(out / "history.csv", reg, restart_time);
   std::unique_ptr<HistoryWriter> control_csv;

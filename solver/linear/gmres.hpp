@@ -45,6 +45,10 @@ class Gmres {
   const GmresOptions& options() const { return m_opt; }
   /// Relative tolerance of the following solves (the forcing term of an inexact Newton).
   void set_relative_tolerance(double rel_tol) { m_opt.rel_tol = rel_tol; }
+  /// Inner-iteration limit of the following solves (>= 1).
+  void set_max_iterations(int max_iterations) { m_opt.max_iterations = max_iterations; }
+  /// The true residual b - A x at the exit of the last solve (n entries; recomputed there).
+  const double* last_residual() const { return m_r.data(); }
 
   /// Solve A x = b with n unknowns. `x` holds the initial guess on entry and the solution
   /// on exit. `M` (may be null = identity) must already be factorized; M->solve is applied

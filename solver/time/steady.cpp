@@ -18,7 +18,10 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   SteadyOptions d;
   d.cfl_initial = 1e12;
   d.reuse_across_steps = true;
-  d.orders = 3.0;
+  // 4 orders: the histories of CL, CD and the sensor stay within 1e-4 of a run converged 10
+  // orders (or to round-off) at the same dt; 3 orders missed it by 2.3x in the sensor
+  // (docs/time-and-ale.md, "Newton stop rule").
+  d.orders = 4.0;
   d.max_iterations = 30;
   d.gmres_restart = 60;
   d.gmres_max_iterations = 120;
@@ -30,6 +33,7 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   // 9 / 285 / 4 with fixed 1e-3 (docs/time-and-ale.md).
   d.gmres_tolerance = 1e-4;
   d.gmres_tolerance_max = 1e-3;
+  d.gmres_density_check = true;
   d.line_search = 4;
   d.refactor_interval = 50;
   return d;
@@ -95,6 +99,16 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
       "loosest forcing term, 0 = fixed gmres_tolerance; otherwise each GMRES solve uses "
       "clamp(0.1 target / rms[Rho], gmres_tolerance, gmres_tolerance_max) with target the "
       "residual of the stop rule: loose far from it, tight on the iterate that should meet it");
+  o.row_scaling = s.choice(
+      "row_scaling", {"residual", "unknown"}, d.row_scaling,
+      "row scaling of the linear system: unknown = each equation's rows divided by the rms of its "
+      "unknown, like the columns; residual = divided by the rms of its current residual (every "
+      "equation with the same weight; measured worse at impulsive starts, docs/time-and-ale.md)");
+  o.gmres_density_check = s.boolean(
+      "gmres_density_check", d.gmres_density_check,
+      "after each GMRES solve whose forcing term is at its tightest (gmres_tolerance), compare "
+      "the density rows of its final residual with the forcing term times rms[Rho], and continue "
+      "GMRES (at most twice, within gmres_max_iterations) when they miss it");
   o.refactor_cfl_ratio =
       s.number("refactor_cfl_ratio", d.refactor_cfl_ratio, Range::at_least(1.0),
                "refactor the preconditioner when the CFL changed by more than this factor");
@@ -235,17 +249,18 @@ bool all_finite(const Eigen::VectorXd& v) {
   return v.allFinite();
 }
 
-/// M_s^{-1} = S^{-1} M^{-1} S for the diagonal unknown scaling S (see scale_unknowns).
+/// M_s^{-1} = S^{-1} M^{-1} D for the column (unknown) scaling S and the row scaling D.
 class ScaledPreconditioner final : public linalg::LinearSolver {
  public:
-  ScaledPreconditioner(linalg::LinearSolver& m, const Eigen::VectorXd& scale)
-      : m_m(m), m_s(scale), m_t(scale.size()) {}
+  ScaledPreconditioner(linalg::LinearSolver& m, const Eigen::VectorXd& scale,
+                       const Eigen::VectorXd& row)
+      : m_m(m), m_s(scale), m_d(row), m_t(scale.size()) {}
   void analyze(const linalg::BlockSparseMatrix& A) override { m_m.analyze(A); }
   void factorize(const linalg::BlockSparseMatrix& A) override { m_m.factorize(A); }
   void solve(const double* b, double* x) override {
     const Eigen::Index n = m_s.size();
     Eigen::Map<const Eigen::VectorXd> bb(b, n);
-    m_t = m_s.cwiseProduct(bb);
+    m_t = m_d.cwiseProduct(bb);
     m_m.solve(m_t.data(), x);
     Eigen::Map<Eigen::VectorXd> xx(x, n);
     xx.array() /= m_s.array();
@@ -256,29 +271,57 @@ class ScaledPreconditioner final : public linalg::LinearSolver {
  private:
   linalg::LinearSolver& m_m;
   const Eigen::VectorXd& m_s;
+  const Eigen::VectorXd& m_d;
   Eigen::VectorXd m_t;
 };
 
 }  // namespace
 
-void scale_unknowns(const Eigen::VectorXd& U, int n_var, Eigen::VectorXd& scale) {
-  const Eigen::Index n = U.size();
-  const Eigen::Index nc = n_var > 0 ? n / n_var : 0;
+namespace {
+
+/// Per-equation rms over the cells of v (cell-major, n_var per cell); with `merge_momentum` the
+/// two momentum components share the rms of the vector. Also returns the largest of them.
+std::vector<double> equation_rms(const Eigen::VectorXd& v, int n_var, bool merge_momentum,
+                                 double& largest) {
+  const Eigen::Index nc = n_var > 0 ? v.size() / n_var : 0;
   std::vector<double> s(n_var, 0.0);
   for (Eigen::Index i = 0; i < nc; ++i)
-    for (int k = 0; k < n_var; ++k) s[k] += U[i * n_var + k] * U[i * n_var + k];
-  if (n_var == 4 || n_var == 5) {  // momentum components share the magnitude of the vector
-    s[1] = s[2] = s[1] + s[2];
-  }
-  double smax = 0.0;
+    for (int k = 0; k < n_var; ++k) s[k] += v[i * n_var + k] * v[i * n_var + k];
+  if (merge_momentum && (n_var == 4 || n_var == 5)) s[1] = s[2] = s[1] + s[2];
+  largest = 0.0;
   for (int k = 0; k < n_var; ++k) {
     s[k] = std::sqrt(s[k] / std::max<Eigen::Index>(nc, 1));
-    smax = std::max(smax, s[k]);
+    largest = std::max(largest, s[k]);
   }
-  const double floor = smax > 0.0 ? 1e-300 + 1e-14 * smax : 1.0;
+  return s;
+}
+
+/// scale_i = max(s_k, floor) for unknown i of equation k.
+void fill_scale(const std::vector<double>& s, double floor, Eigen::Index n,
+                Eigen::VectorXd& scale) {
+  const int n_var = static_cast<int>(s.size());
+  const Eigen::Index nc = n_var > 0 ? n / n_var : 0;
   scale.resize(n);
   for (Eigen::Index i = 0; i < nc; ++i)
     for (int k = 0; k < n_var; ++k) scale[i * n_var + k] = std::max(s[k], floor);
+}
+
+}  // namespace
+
+void scale_unknowns(const Eigen::VectorXd& U, int n_var, Eigen::VectorXd& scale) {
+  double smax = 0.0;
+  // Momentum components share the magnitude of the vector.
+  const std::vector<double> s = equation_rms(U, n_var, true, smax);
+  fill_scale(s, smax > 0.0 ? 1e-300 + 1e-14 * smax : 1.0, U.size(), scale);
+}
+
+void scale_rows(const Eigen::VectorXd& F, int n_var, Eigen::VectorXd& scale) {
+  double dmax = 0.0;
+  const std::vector<double> d = equation_rms(F, n_var, false, dmax);
+  if (dmax > 0.0)
+    fill_scale(d, 1e-300 + 1e-14 * dmax, F.size(), scale);
+  else
+    scale = Eigen::VectorXd::Ones(F.size());
 }
 
 NewtonKrylovSolver::NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options)
@@ -478,9 +521,14 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     }
 
     int lin_its = 0;
+    double step_forcing = 0.0, step_density_ratio = 0.0;
     if (failure.empty()) {
-      // Scaled system S^-1 A S y = -S^-1 F, dU = S y (file comment).
+      // Scaled system D^-1 A S y = -D^-1 F, dU = S y (file comment).
       scale_unknowns(U, nv, m_scale);
+      if (m_opt.row_scaling == "residual")
+        scale_rows(F, nv, m_row);
+      else
+        m_row = m_scale;
       const double unorm = U.cwiseQuotient(m_scale).norm();
       const linalg::LinearOperator op = [&](const double* x, double* y) {
         Eigen::Map<const Eigen::VectorXd> ys(x, n);
@@ -495,18 +543,49 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
         m_up = U + eps * m_v;
         m_sys.residual(m_up, m_rp);
         ++m_residual_evals;
-        w = (m_diag.cwiseProduct(m_v) + (m_rp - m_r) / eps).cwiseQuotient(m_scale);
+        w = (m_diag.cwiseProduct(m_v) + (m_rp - m_r) / eps).cwiseQuotient(m_row);
       };
-      ScaledPreconditioner prec(*m_prec, m_scale);
-      m_rhs = -F.cwiseQuotient(m_scale);
+      ScaledPreconditioner prec(*m_prec, m_scale, m_row);
+      m_rhs = -F.cwiseQuotient(m_row);
       m_dU.setZero();
-      m_gmres.set_relative_tolerance(forcing_term(m_opt, norm, target()));
-      const linalg::GmresResult g = m_gmres.solve(n, op, &prec, m_rhs.data(), m_dU.data());
-      m_dU.array() *= m_scale.array();
+      const double eta = forcing_term(m_opt, norm, target());
+      m_gmres.set_relative_tolerance(eta);
+      m_gmres.set_max_iterations(m_opt.gmres_max_iterations);
+      linalg::GmresResult g = m_gmres.solve(n, op, &prec, m_rhs.data(), m_dU.data());
       lin_its = g.iterations;
-      res.linear_iterations += g.iterations;
+      // rms over the cells of the density rows of the unscaled linear residual D r_s.
+      const auto density_part = [&] {
+        const double* r = m_gmres.last_residual();
+        double sum = 0.0;
+        for (int i = 0; i < nc; ++i) {
+          const double v = r[static_cast<std::size_t>(i) * nv] * m_row[i * nv];
+          sum += v * v;
+        }
+        return std::sqrt(sum / std::max(nc, 1));
+      };
+      double achieved = density_part();
+      step_forcing = eta;
+      // Only on iterates whose forcing term is at its tightest (those expected to meet the stop
+      // rule): far from it (the impulsive start) the check made Newton stagnate (steady.hpp).
+      if (m_opt.gmres_density_check && eta <= m_opt.gmres_tolerance) {
+        const double goal = eta * norm;
+        for (int pass = 0; pass < 2 && achieved > goal && lin_its < m_opt.gmres_max_iterations;
+             ++pass) {
+          m_gmres.set_relative_tolerance(std::max(0.5 * goal / achieved, 1e-12));
+          m_gmres.set_max_iterations(m_opt.gmres_max_iterations - lin_its);
+          g = m_gmres.solve(n, op, &prec, m_rhs.data(), m_dU.data());
+          lin_its += g.iterations;
+          const double now = density_part();
+          const bool progress = now <= 0.5 * achieved;
+          achieved = now;
+          if (!progress) break;  // at the noise floor of the finite-difference products
+        }
+      }
+      step_density_ratio = norm > 0.0 ? achieved / norm : 0.0;
+      m_dU.array() *= m_scale.array();
+      res.linear_iterations += lin_its;
       hist.steps_since_factorization += 1;
-      hist.last_gmres_iterations = g.iterations;
+      hist.last_gmres_iterations = lin_its;
       hist.last_gmres_converged = g.converged;
       if (!all_finite(m_dU)) failure = "the Newton update is not finite (GMRES)";
     }
@@ -601,6 +680,8 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     rec.drop_from_first = ratio(norm, norm0);
     rec.drop_from_max = ratio(norm, norm_max);
     rec.linear_iterations = lin_its;
+    rec.forcing = step_forcing;
+    rec.linear_density_ratio = step_density_ratio;
     rec.refactored = refactored;
     rec.relaxation = alpha;
     rec.failed_attempts = consecutive_failures;

@@ -23,9 +23,22 @@
 /// Variable scaling: the unknowns differ by orders of magnitude (RANS-SA: rho ~ 1, rho E ~ 50,
 /// rho nu_tilde ~ 1e-7 .. 1e-4), so GMRES solves the similar system
 ///
-///     (S^-1 A S) y = -S^-1 F,   dU = S y,   S = diag(s_k) per equation (scale_unknowns),
+///     (D^-1 A S) y = -D^-1 F,   dU = S y,   S = diag(s_k) per equation (scale_unknowns),
 ///
-/// with the preconditioner S^-1 M^-1 S and the finite-difference step taken in scaled
+/// D = diag(d_k) the row scaling (`row_scaling`): by default d_k = rms over the cells of the
+/// row scaling `row_scaling`: "unknown" (default) D = S; "residual" d_k = rms over the cells of
+/// the current residual of equation k (scale_rows), every equation with the same weight in the
+/// GMRES norm. With D = S the norm is dominated by the SA rows: on the peer mesh a forcing term
+/// of 1e-4 ended GMRES after 2 iterations with the density residual of the linear system down
+/// by only 2.2e-3, so developed steps needed a second Newton iterate. D = residual fixes that
+/// (quick PCACi case, 100 developed steps: 907 -> 642 GMRES iterations, 35.1 -> 25.7 s) but
+/// breaks the impulsive start (level-0 open case, first step: Newton stagnates at a drop of
+/// 1.4e-3 and needs 5 sub-steps, 394 s against 79 s): it amplifies the rows whose residual is
+/// small against their fluxes, where the finite-difference products carry rounding noise of
+/// about 1e-8 of the fluxes. The default keeps D = S and adds the density check
+/// (`gmres_density_check`): after GMRES, the density rows of its true final residual, which it
+/// returns, are compared with eta rms[Rho] and GMRES continues when they miss it. The
+/// preconditioner is S^-1 M^-1 D and the finite-difference step taken in scaled
 /// variables, eps = sqrt(eps_mach) (1 + ||S^-1 U||) / ||y||. Without it the step, sized by
 /// ||U|| (dominated by rho E), changes rho nu_tilde by more than its own size (a switch of the
 /// SA branches inside J v), and the GMRES tolerance only sees the energy equation: on the TMR
@@ -114,6 +127,17 @@ struct SteadyOptions {
   /// eta = clamp(0.1 target / rms[Rho], gmres_tolerance, gmres_tolerance_max), target being the
   /// stop rule's residual: loose far from it, tight on the iterate that should meet it.
   double gmres_tolerance_max = 0.0;
+  /// Row scaling of the linear system (file comment): "unknown" divides the rows of equation k
+  /// by the unknown scale s_k (the column scaling); "residual" by the rms of its current
+  /// residual, every equation with the same weight in the GMRES norm (measured worse at
+  /// impulsive starts, file comment).
+  std::string row_scaling = "unknown";
+  /// Density check of the linear solves whose forcing term eta is at its tightest
+  /// (gmres_tolerance; file comment): when the density rows of the final linear residual exceed
+  /// eta * rms[Rho], continue GMRES from its solution with a tolerance tightened by the missing
+  /// factor, at most twice and within gmres_max_iterations, stopping when a pass does not halve
+  /// the density part.
+  bool gmres_density_check = false;
   double refactor_cfl_ratio = 2.0;     ///< refactor when CFL changed by more than this factor
   int refactor_interval = 5;           ///< refactor at least every this many steps
   int refactor_gmres_iterations = 25;  ///< refactor after a solve needing more iterations
@@ -194,6 +218,10 @@ double ser_cfl(double norm_ref, double norm, double penalty, const SteadyOptions
 /// k = i mod n_var, s_k = RMS over cells of U_k (for n_var = 4 or 5 the two momentum components
 /// share the RMS of |rho u|), floored at 1e-14 max_k s_k. Pure function.
 void scale_unknowns(const Eigen::VectorXd& U, int n_var, Eigen::VectorXd& scale);
+/// Row scaling "residual" (file comment): scale_i = d_k = rms over the cells of F for equation
+/// k of unknown i, floored at 1e-300 + 1e-14 max_k d_k (an equation already at zero keeps a
+/// finite weight); all ones when every residual is zero.
+void scale_rows(const Eigen::VectorXd& F, int n_var, Eigen::VectorXd& scale);
 
 /// SU2-style names of the per-equation residual columns: "rms[Rho]", "rms[RhoU]", "rms[RhoV]",
 /// "rms[RhoE]", "rms[nu]" for n_var = 4 or 5, "rms[Eq<k>]" otherwise.
@@ -208,10 +236,14 @@ struct SteadyIterate {
   double drop_from_first = 1.0;  ///< ||F_rho,n|| / ||F_rho,0||
   double drop_from_max = 1.0;    ///< ||F_rho,n|| / max_{k<=n} ||F_rho,k||
   int linear_iterations = 0;     ///< GMRES iterations of this step
-  bool refactored = false;       ///< the preconditioner was refactored for this step
-  double relaxation = 1.0;       ///< under-relaxation alpha of the accepted update
-  int failed_attempts = 0;       ///< rejected attempts before this step was accepted
-  double wall_time = 0.0;        ///< seconds since solve() started
+  double forcing = 0.0;          ///< GMRES forcing term eta of this step's linear solve
+  /// rms of the density rows of that solve's final linear residual over rms[Rho] before the
+  /// step (the density check asks for at most `forcing`)
+  double linear_density_ratio = 0.0;
+  bool refactored = false;  ///< the preconditioner was refactored for this step
+  double relaxation = 1.0;  ///< under-relaxation alpha of the accepted update
+  int failed_attempts = 0;  ///< rejected attempts before this step was accepted
+  double wall_time = 0.0;   ///< seconds since solve() started
 };
 
 /// Called after every accepted step (and once for the initial state).
@@ -280,7 +312,7 @@ class NewtonKrylovSolver {
   bool m_analyzed = false;
   RefactorHistory m_hist;
   int m_residual_evals = 0;
-  Eigen::VectorXd m_r, m_rp, m_up, m_diag, m_dU, m_rhs, m_trial, m_ftrial, m_scale, m_v;
+  Eigen::VectorXd m_r, m_rp, m_up, m_diag, m_dU, m_rhs, m_trial, m_ftrial, m_scale, m_row, m_v;
   Eigen::VectorXd m_trial2, m_ftrial2, m_rp2;  // backtracking line search
   std::vector<double> m_lambda;
 };

@@ -78,3 +78,39 @@ strip = lambda h: [r[:-1] for r in h[1:]]
 assert strip(a) == strip(b), "two runs from the same initial state differ"
 print(f"ok: initial state from the open run (sensor {p(a, 0)}), reused on the second run")
 PY
+# [initial] mesh = "interpolate" and a chain of initial states: fine.toml (a finer surface
+# spacing) starts from open.toml's final flow interpolated onto its mesh; ctl3.toml (fine's mesh)
+# starts from fine.toml, so the runner produces open, then fine, then runs the loop. Without
+# mesh = "interpolate" the other mesh is refused.
+sed -e 's/^name = "channel-open"/name = "channel-fine"/' -e 's/^surface_spacing = 0.03/surface_spacing = 0.02/' \
+  "$tmp/open.toml" > "$tmp/fine.toml"
+printf '\n[initial]\nfrom_case = "open.toml"\nmesh = "interpolate"\n' >> "$tmp/fine.toml"
+sed -e 's/^surface_spacing = 0.03/surface_spacing = 0.02/' "$tmp/loop.toml" > "$tmp/ctl3.toml"
+printf '\n[initial]\nfrom_case = "fine.toml"\n' >> "$tmp/ctl3.toml"
+run "$tmp/i3.log" "$tmp/ctl3.toml" --out "$tmp/runs/ctl3" --set time.t_end=0.06
+grep -q "running .*fine.toml" "$tmp/i3.log" || { cat "$tmp/i3.log"; fail "fine.toml was not run first"; }
+grep -q "interpolated onto this mesh's" "$tmp/i3.log" || { cat "$tmp/i3.log"; fail "no interpolation reported"; }
+/usr/bin/python3 - "$tmp/runs" <<'PY' || exit 1
+import csv, sys
+rd = lambda f: list(csv.reader(open(f)))
+o, f, c = (rd(f"{sys.argv[1]}/{d}/history.csv") for d in ("channel-open", "channel-fine", "ctl3"))
+col = lambda h, name, i: float(h[i + 1 if i >= 0 else i][h[0].index(name)])
+assert col(f, "Cur_Time", 0) == 0.0 and col(c, "Cur_Time", 0) == 0.0, "times do not count from 0"
+# The interpolated forces: near the open run's last values (the interpolation error on the
+# two meshes), but not equal (another mesh; the sensor's wall-layer cells are the same on both,
+# so its value is only checked to be close).
+for name, lo, hi in (("p[sensor]", 0.0, 2e-2), ("CL", 1e-6, 5e-2), ("CD", 1e-6, 5e-2)):
+    a, b = col(o, name, -1), col(f, name, 0)
+    assert lo <= abs(a - b) < hi, f"{name}: open's last {a}, fine's first {b} (allowed |diff| {lo} .. {hi})"
+assert col(c, "p[sensor]", 0) == col(f, "p[sensor]", -1), "ctl3 does not start from fine's last state"
+print(f"ok: open -> fine (interpolated: CL {col(o, 'CL', -1)} -> {col(f, 'CL', 0)}, CD "
+      f"{col(o, 'CD', -1)} -> {col(f, 'CD', 0)}) -> loop")
+PY
+cp "$tmp/loop.toml" "$tmp/ctl4.toml"
+sed -i 's/^surface_spacing = 0.03/surface_spacing = 0.02/' "$tmp/ctl4.toml"
+printf '\n[initial]\nfrom_case = "open.toml"\n' >> "$tmp/ctl4.toml"
+out=$("$bin" run "$tmp/ctl4.toml" --out "$tmp/runs/ctl4" --set time.t_end=0.06 2>&1)
+rc=$?
+[ $rc -eq 2 ] || { echo "$out"; fail "another mesh without interpolate: exit $rc, expected 2"; }
+echo "$out" | grep -q 'initial.from_case.*\[mesh\] section differs.*interpolate' || { echo "$out"; fail "message does not name [mesh] and the interpolate option"; }
+echo "ok: another mesh without initial.mesh = \"interpolate\" refused"

@@ -38,6 +38,8 @@ expect unknown_option "The following arguments were not expected: 2 --thread" --
 expect unknown_command "A subcommand is required" -- "$bin" frob
 expect out_of_range "--set mesh.level=9: mesh.level: value 9 is out of range; allowed: [0, 3]" -- "$bin" mesh "$full" --set mesh.level=9 --out "$tmp/out"
 expect bad_choice "flow.physics: unknown value \"ranse\"" -- "$bin" check "$full" --set flow.physics=ranse
+expect interpolate_alone "initial.mesh: needs from_case (the case whose flow is interpolated); allowed: set initial.from_case" -- "$bin" check "$2/cases/naca4412-bleed/open.toml" --set initial.from_case=
+expect interpolate_value "initial.mesh: unknown value \"nearest\"" -- "$bin" check "$2/cases/naca4412-bleed/open.toml" --set initial.mesh=nearest
 expect unmapped_tag "channel_aft" -- "$bin" check "$full" --set bc.channel_aft.type=wal
 sed 's/^\[bc.farfield\]/[bc.far]/' "$full" > "$tmp/badtag.toml"
 expect tag_not_in_mesh "far" -- "$bin" mesh "$tmp/badtag.toml" --out "$tmp/out"

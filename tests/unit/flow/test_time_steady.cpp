@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <string>
 #include <vector>
@@ -733,4 +734,53 @@ TEST(TimeSteady, LineSearchRescuesAnOvershootingNewtonStep) {
   EXPECT_FALSE(without.converged);
   EXPECT_GT(std::abs(U[0] - 1.0), 3.0);
   EXPECT_EQ(flow::SteadyOptions{}.line_search, 0);
+}
+
+namespace {
+
+// The density check (SteadyOptions::gmres_density_check) on the CDR system, whose first
+// equation plays the density: a backward-Euler step from a state whose w is perturbed, so the
+// u rows start with a small share of the residual. GMRES with the forcing term eta on the whole
+// (unknown-scaled) system then leaves the u rows above eta times their own size; with the check
+// every linear solve brings them to eta (within its two extra passes).
+std::vector<flow::SteadyIterate> density_check_run(bool check) {
+  CdrSystem s(64);
+  Eigen::VectorXd Un = s.initial();
+  for (int i = 0; i < 64; ++i) Un[2 * i + 1] += 0.5 * std::sin(21.0 * kPi * (i + 0.5) / 64);
+  flow::TimeTerm tt;
+  tt.diag = Eigen::VectorXd::Constant(Un.size(), (1.0 / 64) / 0.05);
+  Eigen::VectorXd U0 = s.initial();
+  tt.rhs = -tt.diag.cwiseProduct(U0);
+  flow::SteadyOptions o = flow::SteadyOptions::unsteady_defaults();
+  o.gmres_tolerance = 1e-2;
+  o.gmres_tolerance_max = 0.0;  // fixed eta: every solve at its tightest
+  o.gmres_restart = 4;
+  o.gmres_max_iterations = 400;
+  o.gmres_density_check = check;
+  o.orders = 8;
+  o.line_search = 0;
+  flow::NewtonKrylovSolver solver(s, o);
+  std::vector<flow::SteadyIterate> its;
+  solver.solve(Un, &tt, [&](const flow::SteadyIterate& r) { its.push_back(r); });
+  return its;
+}
+
+}  // namespace
+
+TEST(TimeSteady, DensityCheckBringsTheDensityRowsToTheForcingTerm) {
+  const auto off = density_check_run(false);
+  const auto on = density_check_run(true);
+  ASSERT_GT(off.size(), 1u);
+  ASSERT_GT(on.size(), 1u);
+  double worst_off = 0.0, worst_on = 0.0;
+  for (std::size_t k = 1; k < off.size(); ++k)
+    worst_off = std::max(worst_off, off[k].linear_density_ratio / off[k].forcing);
+  for (std::size_t k = 1; k < on.size(); ++k)
+    worst_on = std::max(worst_on, on[k].linear_density_ratio / on[k].forcing);
+  std::printf("density rows / (eta rms): without the check %.3g, with %.3g; iterates %zu, %zu\n",
+              worst_off, worst_on, off.size() - 1, on.size() - 1);
+  EXPECT_GT(worst_off, 3.0);  // measured 8.9
+  EXPECT_LE(on.size(), off.size());
+  EXPECT_LE(worst_on, 1.0);
+  EXPECT_EQ(on.front().forcing, 0.0);  // the initial record has no solve
 }
