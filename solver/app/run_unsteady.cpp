@@ -246,15 +246,14 @@ InitialFlow initial_state(const Case& c, const std::filesystem::path& out,
            << bleedfoil_version() << ")\n"
            << toml::toml_formatter{prod.config.resolved()} << "\n";
   io::write_text_atomic(dir / "case.toml", resolved.str());
-  ++depth;
-  int rc = 0;
-  try {
-    rc = run_unsteady(prod, dir, exists ? file.string() : std::string());
-  } catch (...) {
-    --depth;
-    throw;
-  }
-  --depth;
+  const int rc = [&] {
+    struct Nesting {  // depth of the chain of producers while this one runs
+      int& d;
+      explicit Nesting(int& v) : d(++v) {}
+      ~Nesting() { --d; }
+    } nesting(depth);
+    return run_unsteady(prod, dir, exists ? file.string() : std::string());
+  }();
   if (rc != 0)
     throw std::runtime_error(fmt::format("initial state: the run of {} failed (exit code {})",
                                          in.from_case.string(), rc));
