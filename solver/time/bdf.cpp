@@ -19,6 +19,10 @@ TimeOptions TimeOptions::parse(core::Section s) {
   o.max_halvings =
       static_cast<int>(s.integer("max_halvings", 4, core::Range::closed(0, 12),
                                  "A failed step is retried as two half steps, at most this deep"));
+  o.first_step_halvings = static_cast<int>(
+      s.integer("first_step_halvings", 0, core::Range::closed(0, 12),
+                "The run's first step from a single time level (an impulsive start) is taken as "
+                "2^N equal sub-steps at once, without first trying the full step"));
   o.require_convergence =
       s.boolean("require_convergence", true,
                 "Treat a step whose Newton iteration misses its stop rule as failed");
@@ -190,10 +194,14 @@ BdfStepReport BdfIntegrator::step(double dt, const MotionFunction& motion) {
   rep.substeps = 0;
   std::string why;
   const double t_start = m_lv.time;
+  // An impulsive start that would fail its full step is split from the outset (the failed
+  // attempts cost as much as the sub-steps: TimeOptions::first_step_halvings).
+  const int forced = m_lv.step == 0 && !m_lv.has_previous ? m_opt.first_step_halvings : 0;
   std::function<bool(double, int)> advance = [&](double h, int depth) {
+    if (depth < forced) return advance(0.5 * h, depth + 1) && advance(0.5 * h, depth + 1);
     ++rep.substeps;
     if (attempt(h, motion, rep, why)) return true;
-    if (depth >= m_opt.max_halvings) return false;
+    if (depth >= forced + m_opt.max_halvings) return false;
     return advance(0.5 * h, depth + 1) && advance(0.5 * h, depth + 1);
   };
   if (!advance(dt, 0)) {

@@ -35,9 +35,13 @@ namespace flow {
 
 /// Options of the time integrator ([time] section).
 struct TimeOptions {
-  std::string scheme = "bdf2";      ///< bdf1 | bdf2 (first step always BDF1)
-  double dt = 0.03;                 ///< physical time step (chord / freestream speed)
-  int max_halvings = 4;             ///< depth of the recursive step halving on failure
+  std::string scheme = "bdf2";  ///< bdf1 | bdf2 (first step always BDF1)
+  double dt = 0.03;             ///< physical time step (chord / freestream speed)
+  int max_halvings = 4;         ///< depth of the recursive step halving on failure
+  /// The run's first step from a single time level (an impulsive start) is taken as
+  /// 2^first_step_halvings equal sub-steps without first trying the full step; failure
+  /// halving then continues below that depth, up to max_halvings more.
+  int first_step_halvings = 0;
   bool require_convergence = true;  ///< a step that misses the Newton stop rule is a failure
   SteadyOptions newton = SteadyOptions::unsteady_defaults();  ///< Newton solve of each step
   double t_end = 40.0;                                        ///< end time of the run

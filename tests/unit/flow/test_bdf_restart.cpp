@@ -25,24 +25,13 @@ struct Setup {
 std::unique_ptr<Setup> make() {
   auto s = std::make_unique<Setup>();
   s->mesh = mesh::box(1.0, 10, mesh::CellPattern::mixed, 0.2);
-  s->fv = flow::ftest::make_finite_volume(
-      s->mesh,
-      "[flow]\nphysics = \"laminar\"\nmach = 0.2\nreynolds = 200\nalpha_deg = 10\n"
-      "[bc.farfield]\ntype = \"farfield\"\n");
+  s->fv = flow::ftest::make_laminar_box_case(s->mesh);
   s->x0 = s->mesh.nodes;
   return s;
 }
 
-/// The freestream with a smooth density and pressure bump, so that every step has work to do.
 Eigen::VectorXd initial(const Setup& s) {
-  Eigen::VectorXd U = s.fv->freestream_field();
-  const int nv = s.fv->n_var();
-  for (int i = 0; i < s.mesh.n_cells(); ++i) {
-    const mesh::Vec2 c = s.mesh.cell_centroid[i];
-    const double b = 1.0 + 0.05 * std::exp(-20.0 * (c - mesh::Vec2(0.5, 0.5)).squaredNorm());
-    for (int k = 0; k < nv; ++k) U[i * nv + k] *= b;
-  }
-  return U;
+  return flow::ftest::bumped_freestream(*s.fv, s.mesh, 0.05);
 }
 
 flow::TimeOptions options() {
