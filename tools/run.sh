@@ -5,12 +5,18 @@
 set -euo pipefail
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 "$here/tools/setup.sh" "$here/build"
-# Threads: bleedfoil run itself defaults to one OpenMP and one OpenBLAS thread (docs/performance.md).
 case_file=${1:-$here/cases/naca4412-bleed/pcaci.toml}
 shift || true
 name=$(basename "$(dirname "$case_file")")-$(basename "$case_file" .toml)
 out=$here/runs/$name
-"$here/build/bleedfoil" run "$case_file" --out "$out" "$@"
+# Threads: bleedfoil run itself defaults to one OpenMP thread; here one per core unless the
+# options name --threads (the level-1 cases' Schwarz preconditioner runs its two subdomains
+# concurrently, docs/performance.md). OMP_NUM_THREADS set by the caller is respected.
+threads=()
+if [[ " $* " != *" --threads"* && -z "${OMP_NUM_THREADS:-}" ]]; then
+  threads=(--threads "$(nproc)")
+fi
+"$here/build/bleedfoil" run "$case_file" --out "$out" "${threads[@]}" "$@"
 
 # The plots, from the run directory (Python tools with Debian's numpy/matplotlib/h5py):
 #   closed loop: results.png (y with r, e, u, lambda) and the study's Figures 4-6 for this

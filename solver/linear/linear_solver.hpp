@@ -48,10 +48,17 @@ class LinearSolver {
   virtual FactorStats stats() const = 0;
 };
 
+/// Parameters of the solvers that have any (the others ignore them).
+struct LinearSolverOptions {
+  int schwarz_parts = 2;    ///< `schwarz`: number of subdomains (a power of two)
+  int schwarz_overlap = 2;  ///< `schwarz`: layers of neighbour cells added to each subdomain
+};
+
 /// Names accepted by make_linear_solver.
 const std::vector<std::string>& linear_solver_names();
 /// Factory by name; throws std::invalid_argument listing the allowed names.
-std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name);
+std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name,
+                                                 const LinearSolverOptions& options = {});
 
 /// UMFPACK (real, 32-bit indices). Iterative refinement is off by default (the solve is a
 /// preconditioner or followed by a Newton update); `refinement_steps` > 0 enables it.
@@ -73,6 +80,8 @@ class UmfpackSolver final : public LinearSolver {
   /// The column ordering UMFPACK reports it used in the last analyze() ("metis", "amd",
   /// "colamd", "given", "none", or "" before any analysis).
   std::string ordering_used() const;
+  /// "symmetric" or "unsymmetric": UMFPACK's strategy in the last analyze() ("" before any).
+  std::string strategy_used() const;
 
  private:
   void free_numeric();
@@ -135,6 +144,51 @@ class BlockIlu0 final : public LinearSolver {
   std::vector<double> m_lu;    ///< factor values, pattern of A
   std::vector<double> m_dinv;  ///< inverse diagonal blocks, b*b per row
   std::vector<double> m_tmp;
+  FactorStats m_stats;
+};
+
+/// Restricted additive Schwarz (RAS, Cai & Sarkis 1999) over `parts` subdomains of the cell
+/// graph, each overlapped by `overlap` layers of neighbour cells and factored exactly by
+/// UMFPACK; the subdomains are factored and solved concurrently on OpenMP threads (at most
+/// one per subdomain). The cells are split by recursive node bisection (CHOLMOD's
+/// cholmod_bisect, METIS underneath). Each cell takes its value from the one subdomain that
+/// owns it, so the result does not depend on the thread count. M differs from A: an
+/// approximation whose quality falls with the number of parts and rises with the overlap.
+class SchwarzUmfpack final : public LinearSolver {
+ public:
+  explicit SchwarzUmfpack(int parts = 2, int overlap = 2);
+  ~SchwarzUmfpack() override;
+  SchwarzUmfpack(const SchwarzUmfpack&) = delete;
+  SchwarzUmfpack& operator=(const SchwarzUmfpack&) = delete;
+  void analyze(const BlockSparseMatrix& A) override;
+  void factorize(const BlockSparseMatrix& A) override;
+  void solve(const double* b, double* x) override;
+  std::string name() const override { return "schwarz"; }
+  FactorStats stats() const override { return m_stats; }
+  /// Cells per subdomain after analyze(): owned only, or with the overlap layers.
+  std::vector<int> subdomain_sizes(bool with_overlap) const;
+  /// Subdomain that owns each cell (after analyze()).
+  const std::vector<int>& owner() const { return m_owner; }
+  /// Stored nonzeros of each subdomain's factors, and the ordering UMFPACK used for it.
+  std::vector<double> subdomain_factor_nnz() const;
+  std::vector<std::string> subdomain_orderings() const;
+
+ private:
+  struct Sub {
+    std::vector<int> cells;  ///< global cells, the n_owned owned ones first
+    int n_owned = 0;
+    BlockSparseMatrix A;        ///< R_k A R_k^T
+    std::vector<int> slot_map;  ///< local slot -> slot of the global matrix
+    std::vector<double> b, x;   ///< local work vectors
+    std::unique_ptr<UmfpackSolver> lu;
+  };
+  template <class F>
+  void run_parallel(F&& f);
+  int m_parts, m_overlap;
+  int m_n = 0, m_b = 0;
+  std::uint64_t m_pattern_id = 0;
+  std::vector<int> m_owner;
+  std::vector<Sub> m_sub;
   FactorStats m_stats;
 };
 

@@ -90,12 +90,15 @@ void check_pattern(const CscMap& csc, const BlockSparseMatrix& A, const char* wh
 // --- factory ---------------------------------------------------------------------------------
 
 const std::vector<std::string>& linear_solver_names() {
-  static const std::vector<std::string> names{"umfpack", "klu", "ilu0"};
+  static const std::vector<std::string> names{"umfpack", "klu", "ilu0", "schwarz"};
   return names;
 }
 
-std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name) {
+std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name,
+                                                 const LinearSolverOptions& options) {
   if (name == "umfpack") return std::make_unique<UmfpackSolver>();
+  if (name == "schwarz")
+    return std::make_unique<SchwarzUmfpack>(options.schwarz_parts, options.schwarz_overlap);
   if (name == "klu") return std::make_unique<KluSolver>();
   if (name == "ilu0") return std::make_unique<BlockIlu0>();
   std::string allowed;
@@ -112,6 +115,12 @@ UmfpackSolver::UmfpackSolver(int refinement_steps, Ordering ordering)
   m_control[UMFPACK_IRSTEP] = std::max(0, refinement_steps);
   m_control[UMFPACK_ORDERING] =
       ordering == Ordering::metis ? UMFPACK_ORDERING_METIS : UMFPACK_ORDERING_AMD;
+  // The symmetric strategy (ordering of A + A', diagonal pivots preferred), always: analyze()
+  // sees the pattern before any values exist (all zero), and UMFPACK's automatic choice then
+  // finds no nonzero diagonal and takes the unsymmetric strategy (ordering of A'A). On the
+  // level-1 bleed mesh that gave 67.2 M factor nonzeros instead of 45.9 M, on the peer mesh
+  // 25.6 M instead of 17.4 M (tests/bench/bench_linalg.cpp, docs/performance.md).
+  m_control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
 }
 
 UmfpackSolver::~UmfpackSolver() {
@@ -144,6 +153,18 @@ void UmfpackSolver::analyze(const BlockSparseMatrix& A) {
   }
   ++m_stats.n_analyses;
   m_stats.n_factorizations = 0;
+}
+
+std::string UmfpackSolver::strategy_used() const {
+  if (m_stats.n_analyses == 0) return "";
+  switch (static_cast<int>(m_info[UMFPACK_STRATEGY_USED])) {
+    case UMFPACK_STRATEGY_SYMMETRIC:
+      return "symmetric";
+    case UMFPACK_STRATEGY_UNSYMMETRIC:
+      return "unsymmetric";
+    default:
+      return "other";
+  }
 }
 
 std::string UmfpackSolver::ordering_used() const {

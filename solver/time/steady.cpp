@@ -84,8 +84,22 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
       s.integer("line_search", d.line_search, Range::closed(0, 30),
                 "when an update increases the density residual, halve it up to this many times "
                 "and keep the first trial that decreases it (0 = off)"));
-  o.linear_solver = s.choice("linear_solver", linalg::linear_solver_names(), d.linear_solver,
-                             "factorization of the preconditioner (A/dt + J1)");
+  o.linear_solver = s.choice(
+      "linear_solver", linalg::linear_solver_names(), d.linear_solver,
+      "preconditioner of the Newton systems, built on A/dt + J1: umfpack (exact LU), klu (exact "
+      "LU), ilu0 (block ILU(0)), schwarz (restricted additive Schwarz: UMFPACK on "
+      "schwarz_parts overlapping subdomains, factored and solved concurrently, one thread each)");
+  o.schwarz_parts = static_cast<int>(
+      s.integer("schwarz_parts", d.schwarz_parts, Range::closed(1, 64),
+                "schwarz: number of subdomains, a power of two (the cells are split by recursive "
+                "METIS node bisection); results do not depend on the thread count"));
+  if (o.schwarz_parts & (o.schwarz_parts - 1))
+    s.fail("schwarz_parts",
+           "schwarz_parts = " + std::to_string(o.schwarz_parts) + " is not a power of two",
+           "1, 2, 4, 8, 16, 32 or 64");
+  o.schwarz_overlap =
+      static_cast<int>(s.integer("schwarz_overlap", d.schwarz_overlap, Range::closed(0, 16),
+                                 "schwarz: layers of neighbour cells added to each subdomain"));
   o.gmres_restart = static_cast<int>(s.integer("gmres_restart", d.gmres_restart,
                                                Range::closed(1, 1000), "GMRES Krylov dimension"));
   o.gmres_max_iterations =
@@ -327,7 +341,9 @@ void scale_rows(const Eigen::VectorXd& F, int n_var, Eigen::VectorXd& scale) {
 NewtonKrylovSolver::NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options)
     : m_sys(system),
       m_opt(std::move(options)),
-      m_prec(linalg::make_linear_solver(m_opt.linear_solver)),
+      m_prec(linalg::make_linear_solver(
+          m_opt.linear_solver,
+          {.schwarz_parts = m_opt.schwarz_parts, .schwarz_overlap = m_opt.schwarz_overlap})),
       m_gmres(gmres_options(m_opt)) {}
 
 bool NewtonKrylovSolver::evaluate(const Eigen::VectorXd& U, const TimeTerm* time,

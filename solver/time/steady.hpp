@@ -119,7 +119,9 @@ struct SteadyOptions {
   /// "first" (the initial residual). SER always uses the running maximum.
   std::string residual_reference = "max";
   double residual_floor = 1e-15;          ///< absolute floor on rms[Rho] (units of R)
-  std::string linear_solver = "umfpack";  ///< preconditioner factorization (umfpack, klu, ilu0)
+  std::string linear_solver = "umfpack";  ///< preconditioner (umfpack, klu, ilu0, schwarz)
+  int schwarz_parts = 2;                  ///< schwarz: subdomains (a power of two)
+  int schwarz_overlap = 2;                ///< schwarz: overlap layers of neighbour cells
   int gmres_restart = 30;                 ///< Krylov dimension per GMRES cycle
   int gmres_max_iterations = 100;         ///< inner iterations per linear solve
   double gmres_tolerance = 1e-3;          ///< GMRES relative tolerance (forcing term)

@@ -58,39 +58,62 @@ Problem make_problem(int which) {
 }
 
 const Problem& problem(int which) {
-  static const Problem peer = make_problem(0);
-  if (which == 0) return peer;
+  if (which == 0) {
+    static const Problem peer = make_problem(0);
+    return peer;
+  }
   static const Problem level1 = make_problem(1);
   return level1;
 }
 
-// 0..2: the factory's solvers by name (umfpack = UMFPACK with METIS); 3: UMFPACK with its own
-// AMD/COLAMD ordering, for comparison.
+// 0..2: umfpack (METIS), klu, ilu0 from the factory; 3: UMFPACK with its own AMD/COLAMD
+// ordering, for comparison; 4: schwarz (2 subdomains, overlap 2; concurrent on 2 threads when
+// OMP_NUM_THREADS allows).
 std::unique_ptr<linalg::LinearSolver> make_solver(int i) {
   if (i == 3)
     return std::make_unique<linalg::UmfpackSolver>(0, linalg::UmfpackSolver::Ordering::amd);
+  if (i == 4) return linalg::make_linear_solver("schwarz");
   return linalg::make_linear_solver(linalg::linear_solver_names().at(i));
 }
 
 std::string label(int i, const linalg::LinearSolver& s) {
-  return i == 3 ? "umfpack-amd" : s.name();
+  if (const auto* u = dynamic_cast<const linalg::UmfpackSolver*>(&s))
+    return (i == 3 ? "umfpack-amd " : "umfpack ") + u->ordering_used() + " " + u->strategy_used();
+  return s.name();
 }
 
 void BM_Factorize(benchmark::State& state) {
   const auto& p = problem(static_cast<int>(state.range(1)));
   auto solver = make_solver(static_cast<int>(state.range(0)));
-  solver->analyze(p.A);
+  // As in the solver: analysed on the zero-valued pattern, factorized with values.
+  linalg::BlockSparseMatrix pattern = p.A;
+  pattern.zero();
+  solver->analyze(pattern);
   for (auto _ : state) solver->factorize(p.A);
   state.SetLabel(label(static_cast<int>(state.range(0)), *solver));
   state.counters["cells"] = p.cells;
   state.counters["nnz_A"] = static_cast<double>(p.A.values().size());
   state.counters["nnz_LU"] = solver->stats().nnz_factors;
+  if (const auto* ras = dynamic_cast<const linalg::SchwarzUmfpack*>(solver.get())) {
+    const auto owned = ras->subdomain_sizes(false), all = ras->subdomain_sizes(true);
+    for (std::size_t k = 0; k < owned.size(); ++k) {
+      state.counters["owned" + std::to_string(k)] = owned[k];
+      state.counters["cells" + std::to_string(k)] = all[k];
+      state.counters["nnz_LU" + std::to_string(k)] = ras->subdomain_factor_nnz()[k];
+    }
+    std::string l;
+    for (const auto& o : ras->subdomain_orderings()) l += " " + o;
+    state.SetLabel("schwarz" + l);
+    return;
+  }
 }
 
 void BM_Solve(benchmark::State& state) {
   const auto& p = problem(static_cast<int>(state.range(1)));
   auto solver = make_solver(static_cast<int>(state.range(0)));
-  solver->analyze(p.A);
+  linalg::BlockSparseMatrix pattern = p.A;
+  pattern.zero();
+  solver->analyze(pattern);
   solver->factorize(p.A);
   std::vector<double> x(p.b.size()), r(p.b.size());
   for (auto _ : state) {
@@ -125,22 +148,23 @@ void BM_Multiply(benchmark::State& state) {
 
 }  // namespace
 
-// Args: solver (0 = umfpack (METIS), 1 = klu, 2 = ilu0, 3 = umfpack with AMD/COLAMD), mesh
+// Args: solver (0 = umfpack (METIS), 1 = klu, 2 = ilu0, 3 = umfpack with AMD/COLAMD,
+// 4 = schwarz), mesh
 // (0 = peer small, 1 = level-1 bleed).
 BENCHMARK(BM_Analyze)
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Factorize)
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(1)
     ->Repetitions(3)
     ->ReportAggregatesOnly(true);
 BENCHMARK(BM_Solve)
-    ->ArgsProduct({{0, 1, 2, 3}, {0, 1}})
+    ->ArgsProduct({{0, 1, 2, 3, 4}, {0, 1}})
     ->Unit(benchmark::kMillisecond)
     ->Iterations(5)
     ->Repetitions(3)

@@ -8,6 +8,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <string>
 
 #include "ale/motion.hpp"
 #include "mesh/structured.hpp"
@@ -34,11 +35,12 @@ Eigen::VectorXd initial(const Setup& s) {
   return flow::ftest::bumped_freestream(*s.fv, s.mesh, 0.05);
 }
 
-flow::TimeOptions options() {
+flow::TimeOptions options(const std::string& linear_solver = "umfpack") {
   flow::TimeOptions o;
   o.scheme = "bdf2";
   o.dt = 0.05;
   o.newton = flow::SteadyOptions::unsteady_defaults();  // factorization kept across steps
+  o.newton.linear_solver = linear_solver;
   return o;
 }
 
@@ -55,10 +57,12 @@ bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
 
 }  // namespace
 
-TEST(BdfRestart, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
+class BdfRestartWith : public ::testing::TestWithParam<std::string> {};
+
+TEST_P(BdfRestartWith, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   const int n_first = 3, n_more = 4;
   auto a = make();
-  flow::BdfIntegrator full(*a->fv, a->mesh, options(), {});
+  flow::BdfIntegrator full(*a->fv, a->mesh, options(GetParam()), {});
   full.initialize(0.0, initial(*a));
   for (int n = 0; n < n_first; ++n) full.step(0.05, motion(*a));
   // What a checkpoint carries.
@@ -79,7 +83,7 @@ TEST(BdfRestart, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
 
   // Restarted with the factorization: identical to the last bit.
   auto b = make();
-  flow::BdfIntegrator cont(*b->fv, b->mesh, options(), {});
+  flow::BdfIntegrator cont(*b->fv, b->mesh, options(GetParam()), {});
   cont.initialize(0.0, b->fv->freestream_field());
   cont.restore(levels);
   cont.restore_factorization(hist, matrix);
@@ -93,7 +97,7 @@ TEST(BdfRestart, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   // 1.4e-5 against |U| up to 45, i.e. 3e-7 relative), which is what the kept factorization
   // avoids.
   auto c = make();
-  flow::BdfIntegrator cold(*c->fv, c->mesh, options(), {});
+  flow::BdfIntegrator cold(*c->fv, c->mesh, options(GetParam()), {});
   cold.initialize(0.0, c->fv->freestream_field());
   cold.restore(levels);
   const flow::BdfStepReport r = cold.step(0.05, motion(*c));
@@ -102,6 +106,10 @@ TEST(BdfRestart, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   EXPECT_LT((cold.state() - expected[0]).lpNorm<Eigen::Infinity>(),
             1e-5 * expected[0].lpNorm<Eigen::Infinity>());
 }
+
+// The exact LU and the two-subdomain Schwarz preconditioner (whose factorization is the
+// subdomain LUs of the same kept matrix).
+INSTANTIATE_TEST_SUITE_P(Flow, BdfRestartWith, ::testing::Values("umfpack", "schwarz"));
 
 TEST(BdfRestart, RestoreFactorizationRejectsInconsistentInput) {
   auto a = make();

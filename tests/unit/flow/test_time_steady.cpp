@@ -281,8 +281,8 @@ TEST(TimeSteady, ConvergesTenOrdersWithDefaults) {
   EXPECT_GT(res.linear_iterations, res.iterations);  // the first-order preconditioner is inexact
 }
 
-TEST(TimeSteady, KluAndIlu0Preconditioners) {
-  for (const std::string name : {"klu", "ilu0"}) {
+TEST(TimeSteady, KluIlu0AndSchwarzPreconditioners) {
+  for (const std::string name : {"klu", "ilu0", "schwarz"}) {
     CdrSystem s(64);
     Eigen::VectorXd U = s.initial();
     flow::SteadyOptions o;
@@ -567,6 +567,22 @@ TEST(TimeSteadyConfig, ParsesDefaultsValuesAndRejectsBadInput) {
   msg = parse_error("[steady]\ngmres_tolerance = 1e-3\ngmres_tolerance_max = 1e-4\n");
   EXPECT_NE(msg.find("steady.gmres_tolerance_max"), std::string::npos) << msg;
   EXPECT_NE(msg.find("gmres_tolerance <= gmres_tolerance_max"), std::string::npos) << msg;
+  msg = parse_error("[steady]\nlinear_solver = \"schwarz\"\nschwarz_parts = 3\n");
+  EXPECT_NE(msg.find("t.toml:3:17: steady.schwarz_parts"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("not a power of two"), std::string::npos) << msg;
+  EXPECT_NE(msg.find("1, 2, 4, 8"), std::string::npos) << msg;
+  msg = parse_error("[steady]\nschwarz_overlap = 17\n");
+  EXPECT_NE(msg.find("steady.schwarz_overlap: value 17 is out of range"), std::string::npos) << msg;
+  {
+    auto c = core::Config::parse(
+        "[steady]\nlinear_solver = \"schwarz\"\nschwarz_parts = 4\nschwarz_overlap = 1\n",
+        "t.toml");
+    auto root = c.root();
+    const auto o = flow::SteadyOptions::parse(root.sub("steady", ""));
+    EXPECT_EQ(o.linear_solver, "schwarz");
+    EXPECT_EQ(o.schwarz_parts, 4);
+    EXPECT_EQ(o.schwarz_overlap, 1);
+  }
   // Defaults: fixed forcing term for steady solves, 1e-4 .. 1e-3 inside time steps.
   EXPECT_EQ(flow::SteadyOptions{}.gmres_tolerance_max, 0.0);
   EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().gmres_tolerance, 1e-4);

@@ -10,22 +10,13 @@
 #include "solver/linear/block_sparse_matrix.hpp"
 #include "solver/linear/gmres.hpp"
 #include "solver/linear/linear_solver.hpp"
+#include "tests/unit/linalg/test_helpers.hpp"
 
 namespace {
 
 using linalg::BlockSparseMatrix;
-
-/// Edges of an nx x ny structured grid (4-neighbour adjacency of cells).
-std::vector<std::array<int, 2>> grid_edges(int nx, int ny) {
-  std::vector<std::array<int, 2>> e;
-  for (int j = 0; j < ny; ++j)
-    for (int i = 0; i < nx; ++i) {
-      const int c = j * nx + i;
-      if (i + 1 < nx) e.push_back({c, c + 1});
-      if (j + 1 < ny) e.push_back({c, c + nx});
-    }
-  return e;
-}
+using linalg_test::grid_edges;
+using linalg_test::random_vector;
 
 /// Random nonsymmetric values; diagonal blocks made strictly row diagonally dominant.
 void fill_random(BlockSparseMatrix& A, unsigned seed, double dominance = 1.5) {
@@ -42,14 +33,6 @@ void fill_random(BlockSparseMatrix& A, unsigned seed, double dominance = 1.5) {
       A.block(A.diag_slot(i))[p * b + p] = dominance * off + 0.1;
     }
   }
-}
-
-Eigen::VectorXd random_vector(int n, unsigned seed) {
-  std::mt19937 gen(seed);
-  std::uniform_real_distribution<double> u(-1.0, 1.0);
-  Eigen::VectorXd v(n);
-  for (int i = 0; i < n; ++i) v[i] = u(gen);
-  return v;
 }
 
 double condition_number(const Eigen::MatrixXd& D) {
@@ -192,9 +175,10 @@ TEST_P(AnySolver, SingularMatrixAndPatternErrors) {
     FAIL() << "singular matrix accepted";
   } catch (const linalg::LinearSolverError& e) {
     const std::string what = e.what();
-    const std::string expected = GetParam() == "umfpack" ? "UMFPACK_WARNING_singular_matrix"
-                                 : GetParam() == "klu"   ? "KLU_SINGULAR"
-                                                         : "singular diagonal block";
+    const std::string expected = GetParam() == "umfpack" || GetParam() == "schwarz"
+                                     ? "UMFPACK_WARNING_singular_matrix"
+                                 : GetParam() == "klu" ? "KLU_SINGULAR"
+                                                       : "singular diagonal block";
     EXPECT_NE(what.find(expected), std::string::npos) << what;
   }
   auto B = BlockSparseMatrix::from_edges(4, 2, grid_edges(2, 2));
@@ -209,7 +193,7 @@ TEST_P(AnySolver, SingularMatrixAndPatternErrors) {
 
 INSTANTIATE_TEST_SUITE_P(Linalg, DirectSolver, ::testing::Values("umfpack", "klu"));
 
-INSTANTIATE_TEST_SUITE_P(Linalg, AnySolver, ::testing::Values("umfpack", "klu", "ilu0"));
+INSTANTIATE_TEST_SUITE_P(Linalg, AnySolver, ::testing::Values("umfpack", "klu", "ilu0", "schwarz"));
 
 TEST(UmfpackSolver, UsesMetisByDefaultAndBothOrderingsSolve) {
   auto A = BlockSparseMatrix::from_edges(12 * 10, 5, grid_edges(12, 10));
@@ -233,6 +217,28 @@ TEST(UmfpackSolver, UsesMetisByDefaultAndBothOrderingsSolve) {
   auto any = linalg::make_linear_solver("umfpack");
   any->analyze(A);
   EXPECT_EQ(dynamic_cast<linalg::UmfpackSolver&>(*any).ordering_used(), "metis");
+}
+
+// The solver analyses the Jacobian's pattern before any values exist (all zero). UMFPACK's
+// automatic strategy then sees no diagonal and orders A'A (unsymmetric strategy), with 47 % more
+// fill on the peer mesh; the solver forces the symmetric strategy instead.
+TEST(UmfpackSolver, ZeroValuedAnalysisGetsTheSymmetricStrategyAndItsFill) {
+  auto A = BlockSparseMatrix::from_edges(30 * 30, 5, grid_edges(30, 30));
+  fill_random(A, 8);
+  BlockSparseMatrix pattern = A;
+  pattern.zero();
+  linalg::UmfpackSolver with_values, from_pattern;
+  with_values.analyze(A);
+  with_values.factorize(A);
+  from_pattern.analyze(pattern);
+  from_pattern.factorize(A);
+  EXPECT_EQ(with_values.strategy_used(), "symmetric");
+  EXPECT_EQ(from_pattern.strategy_used(), "symmetric");
+  EXPECT_EQ(from_pattern.stats().nnz_factors, with_values.stats().nnz_factors);
+  const Eigen::VectorXd b = random_vector(A.n_scalar(), 4);
+  Eigen::VectorXd x(A.n_scalar());
+  from_pattern.solve(b.data(), x.data());
+  EXPECT_LE((A.to_dense() * x - b).norm() / b.norm(), 1e-12);
 }
 
 TEST(KluSolver, RefactorReusesPivots) {
