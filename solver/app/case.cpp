@@ -30,10 +30,13 @@ OutputOptions parse_output(core::Section s) {
                                  "Field output every N steps (0: only the final state)"));
   o.checkpoint_every = static_cast<int>(s.integer("checkpoint_every", 50, core::Range::at_least(1),
                                                   "Checkpoint every N time steps (unsteady)"));
-  o.newton_log = s.boolean("newton_log", false,
-                           "Write newton.csv: every Newton iterate of every time step (time, "
-                           "iteration, CFL, rms[Rho], drop, GMRES iterations, refactorization, "
-                           "relaxation, failed attempts, wall time); unsteady");
+  o.newton_log =
+      s.boolean("newton_log", false,
+                "Write newton.csv: every Newton iterate of every time step (time, "
+                "iteration, CFL, rms[Rho], drop, GMRES iterations, refactorization, "
+                "relaxation, failed attempts, wall time, GMRES forcing term, density rows of the "
+                "final linear residual over rms[Rho], the same two for GMRES's first pass, what "
+                "the density check did, its nonlinear remainder); unsteady");
   s.finish();
   return o;
 }

@@ -34,6 +34,15 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.gmres_tolerance = 1e-4;
   d.gmres_tolerance_max = 1e-3;
   d.gmres_density_check = true;
+  // Measured on the level-1 closed loop (PCACi, 10 steps from t = 0.78 and from t = 40): the
+  // first Newton iterate's update leaves a nonlinear remainder of about 1e-3 of rms[Rho], so
+  // the check's extra GMRES passes (to 1e-4) bought nothing; the gate skips them (2.50 -> 1.73 s
+  // per step, docs/performance.md). On the open flow the remainder is 4e-5 and the check
+  // keeps saving the second iterate.
+  d.gmres_density_check_remainder = true;
+  // Without a budget a continuation pass ran to gmres_max_iterations (120) twice in those
+  // 10 steps (24 s each) with no gain; 10 per pass: 113 -> 71 s.
+  d.gmres_density_check_iterations = 10;
   d.line_search = 4;
   d.refactor_interval = 50;
   return d;
@@ -123,6 +132,17 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
       "after each GMRES solve whose forcing term is at its tightest (gmres_tolerance), compare "
       "the density rows of its final residual with the forcing term times rms[Rho], and continue "
       "GMRES (at most twice, within gmres_max_iterations) when they miss it");
+  o.gmres_density_check_iterations = static_cast<int>(s.integer(
+      "gmres_density_check_iterations", d.gmres_density_check_iterations, Range::closed(0, 100000),
+      "GMRES iterations per continuation pass of the density check, 0 = only "
+      "gmres_max_iterations bounds it; a pass that runs out of them without halving the density "
+      "part ends the check"));
+  o.gmres_density_check_remainder = s.boolean(
+      "gmres_density_check_remainder", d.gmres_density_check_remainder,
+      "before the density check continues GMRES, evaluate the residual at the update of its "
+      "first pass: skip the check when that update already meets the stop rule, or when the "
+      "part of the density residual the linear model misses (the nonlinear remainder) is "
+      "itself above the check's goal, so no linear solve can reach it (one residual evaluation)");
   o.refactor_cfl_ratio =
       s.number("refactor_cfl_ratio", d.refactor_cfl_ratio, Range::at_least(1.0),
                "refactor the preconditioner when the CFL changed by more than this factor");
@@ -537,7 +557,10 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     }
 
     int lin_its = 0;
-    double step_forcing = 0.0, step_density_ratio = 0.0;
+    double step_forcing = 0.0, step_density_ratio = 0.0, first_density_ratio = 0.0;
+    double remainder_ratio = 0.0;
+    int first_lin_its = 0;
+    DensityCheck density_check = DensityCheck::off;
     if (failure.empty()) {
       // Scaled system D^-1 A S y = -D^-1 F, dU = S y (file comment).
       scale_unknowns(U, nv, m_scale);
@@ -580,15 +603,48 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
         return std::sqrt(sum / std::max(nc, 1));
       };
       double achieved = density_part();
+      first_lin_its = lin_its;
+      first_density_ratio = norm > 0.0 ? achieved / norm : 0.0;
       step_forcing = eta;
       // Only on iterates whose forcing term is at its tightest (those expected to meet the stop
       // rule): far from it (the impulsive start) the check made Newton stagnate (steady.hpp).
       if (m_opt.gmres_density_check && eta <= m_opt.gmres_tolerance) {
         const double goal = eta * norm;
-        for (int pass = 0; pass < 2 && achieved > goal && lin_its < m_opt.gmres_max_iterations;
+        density_check = achieved > goal ? DensityCheck::ran : DensityCheck::not_needed;
+        if (density_check == DensityCheck::ran && m_opt.gmres_density_check_remainder) {
+          // Evaluate the first pass's update: its density residual and the part the linear
+          // model does not see, F(U + dU) - (F + A dU) = F(U + dU) + D r_s (r_s = GMRES's
+          // residual of the scaled system). A remainder above the goal is out of reach of a
+          // better linear solve, and an update that already meets the stop rule needs none.
+          m_trial = U + m_scale.cwiseProduct(m_dU);
+          std::string w;
+          if (all_finite(m_trial) && m_sys.admissible(m_trial, &bad_cell) &&
+              evaluate(m_trial, time, m_ftrial, m_rp, &w)) {
+            const double* r = m_gmres.last_residual();
+            double sf = 0.0, sr = 0.0;
+            for (int i = 0; i < nc; ++i) {
+              const double ft = m_ftrial[static_cast<Eigen::Index>(i) * nv];
+              const double rem = ft + r[static_cast<std::size_t>(i) * nv] * m_row[i * nv];
+              sf += ft * ft;
+              sr += rem * rem;
+            }
+            const double trial_rms = std::sqrt(sf / std::max(nc, 1));
+            const double rem_rms = std::sqrt(sr / std::max(nc, 1));
+            remainder_ratio = norm > 0.0 ? rem_rms / norm : 0.0;
+            if (trial_rms <= target())
+              density_check = DensityCheck::skipped_met;
+            else if (rem_rms >= goal)
+              density_check = DensityCheck::skipped_remainder;
+          }
+        }
+        for (int pass = 0; pass < 2 && density_check == DensityCheck::ran && achieved > goal &&
+                           lin_its < m_opt.gmres_max_iterations;
              ++pass) {
           m_gmres.set_relative_tolerance(std::max(0.5 * goal / achieved, 1e-12));
-          m_gmres.set_max_iterations(m_opt.gmres_max_iterations - lin_its);
+          int budget = m_opt.gmres_max_iterations - lin_its;
+          if (m_opt.gmres_density_check_iterations > 0)
+            budget = std::min(budget, m_opt.gmres_density_check_iterations);
+          m_gmres.set_max_iterations(budget);
           g = m_gmres.solve(n, op, &prec, m_rhs.data(), m_dU.data());
           lin_its += g.iterations;
           const double now = density_part();
@@ -698,6 +754,10 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     rec.linear_iterations = lin_its;
     rec.forcing = step_forcing;
     rec.linear_density_ratio = step_density_ratio;
+    rec.linear_iterations_first = first_lin_its;
+    rec.linear_density_ratio_first = first_density_ratio;
+    rec.density_check = density_check;
+    rec.density_remainder_ratio = remainder_ratio;
     rec.refactored = refactored;
     rec.relaxation = alpha;
     rec.failed_attempts = consecutive_failures;

@@ -140,6 +140,13 @@ struct SteadyOptions {
   /// factor, at most twice and within gmres_max_iterations, stopping when a pass does not halve
   /// the density part.
   bool gmres_density_check = false;
+  /// GMRES iterations per continuation pass of the density check (0: only gmres_max_iterations
+  /// bounds it). A pass that runs out of them without halving the density part ends the check.
+  int gmres_density_check_iterations = 0;
+  /// Gate of the density check (file comment): evaluate the residual at the first pass's update
+  /// and skip the check when that update meets the stop rule already, or when the nonlinear
+  /// remainder F(U + dU) - (F + A dU) of its density rows exceeds the check's goal.
+  bool gmres_density_check_remainder = false;
   double refactor_cfl_ratio = 2.0;     ///< refactor when CFL changed by more than this factor
   int refactor_interval = 5;           ///< refactor at least every this many steps
   int refactor_gmres_iterations = 25;  ///< refactor after a solve needing more iterations
@@ -230,6 +237,15 @@ void scale_rows(const Eigen::VectorXd& F, int n_var, Eigen::VectorXd& scale);
 std::vector<std::string> residual_names(int n_var);
 
 /// One accepted pseudo-time step (iteration 0 = the initial state), for the monitor.
+/// What the GMRES density check (SteadyOptions::gmres_density_check) did on one linear solve.
+enum class DensityCheck {
+  off,                ///< not applied (option off, or the forcing term not at its tightest)
+  not_needed,         ///< the first pass already met the goal
+  ran,                ///< continuation passes ran
+  skipped_met,        ///< gate: the first pass's update meets the stop rule already
+  skipped_remainder,  ///< gate: the nonlinear remainder is above the goal
+};
+
 struct SteadyIterate {
   int iteration = 0;             ///< accepted steps so far
   double cfl = 0.0;              ///< CFL used for this step
@@ -242,10 +258,17 @@ struct SteadyIterate {
   /// rms of the density rows of that solve's final linear residual over rms[Rho] before the
   /// step (the density check asks for at most `forcing`)
   double linear_density_ratio = 0.0;
-  bool refactored = false;  ///< the preconditioner was refactored for this step
-  double relaxation = 1.0;  ///< under-relaxation alpha of the accepted update
-  int failed_attempts = 0;  ///< rejected attempts before this step was accepted
-  double wall_time = 0.0;   ///< seconds since solve() started
+  /// What the density check did on this iterate's solve.
+  DensityCheck density_check = DensityCheck::off;
+  /// Density rms of the nonlinear remainder of the first pass's update over rms[Rho] (0 when
+  /// the gate did not evaluate it).
+  double density_remainder_ratio = 0.0;
+  int linear_iterations_first = 0;          ///< GMRES iterations before the density check
+  double linear_density_ratio_first = 0.0;  ///< linear_density_ratio before the density check
+  bool refactored = false;                  ///< the preconditioner was refactored for this step
+  double relaxation = 1.0;                  ///< under-relaxation alpha of the accepted update
+  int failed_attempts = 0;                  ///< rejected attempts before this step was accepted
+  double wall_time = 0.0;                   ///< seconds since solve() started
 };
 
 /// Called after every accepted step (and once for the initial state).

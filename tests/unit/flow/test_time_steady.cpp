@@ -754,34 +754,101 @@ TEST(TimeSteady, LineSearchRescuesAnOvershootingNewtonStep) {
 
 namespace {
 
+// One backward-Euler step of the CDR system (64 cells) from U towards its initial state
+// with the unsteady defaults, restart 4 and 8 orders; returns every iterate's record.
+std::vector<flow::SteadyIterate> cdr_step(Eigen::VectorXd U, double dt, flow::SteadyOptions o,
+                                          Eigen::VectorXd* solution = nullptr) {
+  CdrSystem s(64);
+  flow::TimeTerm tt;
+  tt.diag = Eigen::VectorXd::Constant(U.size(), (1.0 / 64) / dt);
+  tt.rhs = -tt.diag.cwiseProduct(s.initial());
+  o.gmres_restart = 4;
+  o.gmres_max_iterations = 400;
+  o.orders = 8;
+  o.line_search = 0;
+  flow::NewtonKrylovSolver solver(s, o);
+  std::vector<flow::SteadyIterate> its;
+  const flow::SteadyResult r =
+      solver.solve(U, &tt, [&](const flow::SteadyIterate& it) { its.push_back(it); });
+  EXPECT_TRUE(r.converged);
+  if (solution) *solution = U;
+  return its;
+}
+
+/// The CDR initial state with w perturbed by 0.5 sin(21 pi x) and u by `u_amplitude` sin(3 pi x).
+Eigen::VectorXd cdr_perturbed(double u_amplitude) {
+  Eigen::VectorXd U = CdrSystem(64).initial();
+  for (int i = 0; i < 64; ++i) {
+    U[2 * i] += u_amplitude * std::sin(3.0 * kPi * (i + 0.5) / 64);
+    U[2 * i + 1] += 0.5 * std::sin(21.0 * kPi * (i + 0.5) / 64);
+  }
+  return U;
+}
+
 // The density check (SteadyOptions::gmres_density_check) on the CDR system, whose first
 // equation plays the density: a backward-Euler step from a state whose w is perturbed, so the
 // u rows start with a small share of the residual. GMRES with the forcing term eta on the whole
 // (unknown-scaled) system then leaves the u rows above eta times their own size; with the check
 // every linear solve brings them to eta (within its two extra passes).
 std::vector<flow::SteadyIterate> density_check_run(bool check) {
-  CdrSystem s(64);
-  Eigen::VectorXd Un = s.initial();
-  for (int i = 0; i < 64; ++i) Un[2 * i + 1] += 0.5 * std::sin(21.0 * kPi * (i + 0.5) / 64);
-  flow::TimeTerm tt;
-  tt.diag = Eigen::VectorXd::Constant(Un.size(), (1.0 / 64) / 0.05);
-  Eigen::VectorXd U0 = s.initial();
-  tt.rhs = -tt.diag.cwiseProduct(U0);
   flow::SteadyOptions o = flow::SteadyOptions::unsteady_defaults();
   o.gmres_tolerance = 1e-2;
   o.gmres_tolerance_max = 0.0;  // fixed eta: every solve at its tightest
-  o.gmres_restart = 4;
-  o.gmres_max_iterations = 400;
   o.gmres_density_check = check;
-  o.orders = 8;
-  o.line_search = 0;
-  flow::NewtonKrylovSolver solver(s, o);
-  std::vector<flow::SteadyIterate> its;
-  solver.solve(Un, &tt, [&](const flow::SteadyIterate& r) { its.push_back(r); });
-  return its;
+  return cdr_step(cdr_perturbed(0.0), 0.05, o);
+}
+
+// A backward-Euler step of the CDR system whose start is far from its solution (u perturbed
+// too, dt = 0.5), so that the cubic reaction leaves the first Newton update a nonlinear
+// remainder well above the density check's goal; `gate` switches the remainder gate
+// (SteadyOptions::gmres_density_check_remainder).
+std::vector<flow::SteadyIterate> density_gate_run(double amplitude, bool gate,
+                                                  Eigen::VectorXd* solution) {
+  flow::SteadyOptions o = flow::SteadyOptions::unsteady_defaults();
+  o.gmres_density_check_remainder = gate;
+  return cdr_step(cdr_perturbed(amplitude), 0.5, o, solution);
+}
+
+int total_gmres(const std::vector<flow::SteadyIterate>& its) {
+  int n = 0;
+  for (const auto& it : its) n += it.linear_iterations;
+  return n;
 }
 
 }  // namespace
+
+TEST(TimeSteady, DensityCheckGateSkipsWhatTheNonlinearRemainderPutsOutOfReach) {
+  Eigen::VectorXd with_gate, without_gate;
+  const auto on = density_gate_run(0.6, true, &with_gate);
+  const auto off = density_gate_run(0.6, false, &without_gate);
+  ASSERT_GT(on.size(), 2u);
+  ASSERT_EQ(on.size(), off.size());  // the skipped passes did not change Newton's course
+  int skipped = 0;
+  for (std::size_t k = 1; k < on.size(); ++k) {
+    std::printf(
+        "iterate %zu: gate on: check %d, remainder %.3g, GMRES %d, drop %.3g; gate off: "
+        "check %d, GMRES %d, drop %.3g\n",
+        k, static_cast<int>(on[k].density_check), on[k].density_remainder_ratio,
+        on[k].linear_iterations, on[k].relative_drop, static_cast<int>(off[k].density_check),
+        off[k].linear_iterations, off[k].relative_drop);
+    EXPECT_EQ(off[k].density_remainder_ratio, 0.0);  // no gate, no evaluation
+    if (on[k].density_check == flow::DensityCheck::skipped_remainder) {
+      ++skipped;
+      // Skipped only where the remainder exceeds the goal (eta rms[Rho]), and where the
+      // check without the gate did run its passes, in vain: the same drop to 1 %.
+      EXPECT_GT(on[k].density_remainder_ratio, on[k].forcing);
+      EXPECT_EQ(off[k].density_check, flow::DensityCheck::ran);
+      EXPECT_GT(off[k].linear_iterations, on[k].linear_iterations);
+      EXPECT_NEAR(on[k].relative_drop, off[k].relative_drop, 0.01 * off[k].relative_drop);
+    }
+  }
+  // Measured: iterates 1-4 skipped (remainders 0.56, 0.14, 0.036, 1.3e-3 of rms[Rho] against
+  // the goal 1e-4), 90 GMRES iterations against 101.
+  EXPECT_GE(skipped, 3);
+  EXPECT_EQ(on[1].density_check, flow::DensityCheck::skipped_remainder);
+  EXPECT_LT(total_gmres(on), total_gmres(off));
+  EXPECT_LT((with_gate - without_gate).cwiseAbs().maxCoeff(), 1e-8);
+}
 
 TEST(TimeSteady, DensityCheckBringsTheDensityRowsToTheForcingTerm) {
   const auto off = density_check_run(false);
@@ -799,4 +866,7 @@ TEST(TimeSteady, DensityCheckBringsTheDensityRowsToTheForcingTerm) {
   EXPECT_LE(on.size(), off.size());
   EXPECT_LE(worst_on, 1.0);
   EXPECT_EQ(on.front().forcing, 0.0);  // the initial record has no solve
+  // The remainder gate (on by default in unsteady_defaults) let the check run: a small step.
+  for (std::size_t k = 1; k < on.size(); ++k)
+    EXPECT_NE(on[k].density_check, flow::DensityCheck::skipped_remainder) << k;
 }
