@@ -679,7 +679,10 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     double trial_norm = norm;
     std::vector<double> trial_rms;
     if (failure.empty()) {
-      if (!evaluate(m_trial, time, m_ftrial, m_rp, &where)) {
+      // A gate that skipped the density check evaluated this very state (U + dU, alpha = 1).
+      const bool evaluated = alpha == 1.0 && (density_check == DensityCheck::skipped_met ||
+                                              density_check == DensityCheck::skipped_remainder);
+      if (!evaluated && !evaluate(m_trial, time, m_ftrial, m_rp, &where)) {
         failure = where;
       } else {
         rms_per_equation(m_ftrial, trial_rms);

@@ -236,7 +236,6 @@ void scale_rows(const Eigen::VectorXd& F, int n_var, Eigen::VectorXd& scale);
 /// "rms[RhoE]", "rms[nu]" for n_var = 4 or 5, "rms[Eq<k>]" otherwise.
 std::vector<std::string> residual_names(int n_var);
 
-/// One accepted pseudo-time step (iteration 0 = the initial state), for the monitor.
 /// What the GMRES density check (SteadyOptions::gmres_density_check) did on one linear solve.
 enum class DensityCheck {
   off,                ///< not applied (option off, or the forcing term not at its tightest)
@@ -246,6 +245,7 @@ enum class DensityCheck {
   skipped_remainder,  ///< gate: the nonlinear remainder is above the goal
 };
 
+/// One accepted pseudo-time step (iteration 0 = the initial state), for the monitor.
 struct SteadyIterate {
   int iteration = 0;             ///< accepted steps so far
   double cfl = 0.0;              ///< CFL used for this step
