@@ -110,8 +110,15 @@ Case parse_case(core::Config config) {
       root.sub("flow", "Flow model and freestream (non-dimensional: chord, rho_inf, |u_inf| = 1)"));
   c.numerics = flow::parse_numerics_config(root.sub("numerics", "Spatial discretisation"));
   // Validate [bc] now (the conditions are rebuilt when the solver is set up).
-  flow::parse_boundary_conditions(
+  const auto bcs = flow::parse_boundary_conditions(
       root.sub("bc", "Boundary conditions, one table per mesh boundary tag"), c.mesh_tags, c.flow);
+  if (c.info.mode != "steady")
+    for (std::size_t t = 0; t < bcs.size(); ++t)
+      if (bcs[t] && bcs[t]->uses_lift_coefficient())
+        throw core::ConfigError(root.pos("bc"), "bc." + c.mesh_tags[t] + ".point_vortex",
+                                "the point-vortex far field takes the lift of the current "
+                                "steady iterate; unsteady runs do not feed it",
+                                "false in unsteady mode");
   if (c.info.mode == "steady")
     c.steady = flow::SteadyOptions::parse(
         root.sub("steady", "Steady solver: pseudo-transient Newton-Krylov"));

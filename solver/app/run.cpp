@@ -267,7 +267,14 @@ int run_steady(Case& c, const std::filesystem::path& out) {
   flow::SteadyResult res;
   int rc = 0;
   try {
-    res = flow::solve_steady(fv, U, c.steady, monitor);
+    // Point-vortex far field: the circulation follows the lift of every accepted iterate.
+    flow::SystemUpdate update;
+    if (fv.uses_lift_coefficient())
+      update = [&](const Eigen::VectorXd& Ucur) {
+        fv.set_lift_coefficient(ctx.forces(Ucur).total.cl);
+        return true;
+      };
+    res = flow::solve_steady(fv, U, c.steady, monitor, update);
   } catch (const std::exception& e) {
     std::cerr << "\nerror: steady solve failed: " << e.what() << "\n";
     rc = 3;

@@ -60,6 +60,7 @@ class FarfieldBc : public BoundaryConditionT<FarfieldBc> {
   std::string type() const override { return "farfield"; }
   BoundaryFlux flux_kind() const override { return BoundaryFlux::riemann; }
   void set_lift_coefficient(double cl) override { m_pv.cl = cl; }
+  bool uses_lift_coefficient() const override { return m_pv.enabled; }
 
   template <class S, int NV>
   State<S, NV> state_t(const BoundaryFace& f, const State<S, NV>& Ui) const {

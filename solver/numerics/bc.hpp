@@ -71,9 +71,16 @@ class BoundaryCondition {
                      State<Dual<4>, 4>& Ub) const = 0;
   virtual void state(const BoundaryFace& f, const State<Dual<5>, 5>& Ui,
                      State<Dual<5>, 5>& Ub) const = 0;
+  /// The same with one direction (Dual<1>): the exact Jacobian-vector product of the residual.
+  virtual void state(const BoundaryFace& f, const State<Dual<1>, 4>& Ui,
+                     State<Dual<1>, 4>& Ub) const = 0;
+  virtual void state(const BoundaryFace& f, const State<Dual<1>, 5>& Ui,
+                     State<Dual<1>, 5>& Ub) const = 0;
 
   /// Farfield with point vortex: the lift coefficient that sets the circulation (default 0).
   virtual void set_lift_coefficient(double /*cl*/) {}
+  /// True when the state depends on set_lift_coefficient (a point-vortex far field).
+  virtual bool uses_lift_coefficient() const { return false; }
   /// Dirichlet: the exact primitive state. Other conditions ignore it.
   virtual void set_exact_state(ExactState /*w*/) {}
   /// False when the condition cannot be evaluated yet (a dirichlet BC without exact state).
@@ -101,6 +108,14 @@ class BoundaryConditionT : public BoundaryCondition {
   void state(const BoundaryFace& f, const State<Dual<5>, 5>& Ui,
              State<Dual<5>, 5>& Ub) const override {
     Ub = self().template state_t<Dual<5>, 5>(f, Ui);
+  }
+  void state(const BoundaryFace& f, const State<Dual<1>, 4>& Ui,
+             State<Dual<1>, 4>& Ub) const override {
+    Ub = self().template state_t<Dual<1>, 4>(f, Ui);
+  }
+  void state(const BoundaryFace& f, const State<Dual<1>, 5>& Ui,
+             State<Dual<1>, 5>& Ub) const override {
+    Ub = self().template state_t<Dual<1>, 5>(f, Ui);
   }
 
  private:

@@ -44,10 +44,10 @@ struct FaceCtx {
 };
 
 /// Boundary-face flux times length (see bc.hpp), templated for the Jacobian.
-template <class S, int NV>
+template <class S, int NV, class Avg = Gradients>
 State<S, NV> boundary_flux(const BoundaryCondition& bc, const BoundaryFace& bf,
                            const State<S, NV>& Uin, const State<S, NV>& Uc, bool same,
-                           const Gradients& avg, const Vec2& d, double len, const FaceCtx& c) {
+                           const Avg& avg, const Vec2& d, double len, const FaceCtx& c) {
   State<S, NV> Ub;
   bc.state(bf, Uin, Ub);
   const FaceMotion fm{bf.n, bf.vgn};
@@ -65,8 +65,8 @@ State<S, NV> boundary_flux(const BoundaryCondition& bc, const BoundaryFace& bf,
       bc.state(bf, Uc, Ubv);
     const State<S, NV> Wc = to_primitive<S, NV>(Uc, *c.gas);
     const State<S, NV> Wb = to_primitive<S, NV>(Ubv, *c.gas);
-    const auto gq = face_gradient_t<S>(avg, gradient_variables_t<S, NV>(Wc, *c.gas),
-                                       gradient_variables_t<S, NV>(Wb, *c.gas), d);
+    const auto gq = face_gradient_t<S, Avg>(avg, gradient_variables_t<S, NV>(Wc, *c.gas),
+                                            gradient_variables_t<S, NV>(Wb, *c.gas), d);
     State<S, NV> Fv = viscous_flux_t<S, NV>(Wb, gq, bf.n, *c.gas, *c.visc, *c.sa);
     if (bc.adiabatic()) Fv[3] = Wb[1] * Fv[1] + Wb[2] * Fv[2];
     for (int k = 0; k < NV; ++k) F[k] = F[k] - Fv[k];
@@ -85,6 +85,57 @@ State<double, NV> reconstruct(const double* W, const Vec2* g, const double* phi,
     if (sa_first) w[4] = W[4];
   if (!(w[0] > 0.0) || !(w[3] > 0.0))
     for (int k = 0; k < NV; ++k) w[k] = W[k];
+  return w;
+}
+
+/// r = net flux out of cell c: the face values F (n_faces x NV, owner -> neighbour) summed
+/// with the sign of the cell's side, in its cell_faces order (deterministic).
+template <int NV>
+void net_face_flux(const mesh::Mesh2D& m, int c, const double* F, double* r) {
+  for (int k = 0; k < NV; ++k) r[k] = 0.0;
+  for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+    const int f = m.cell_faces[s];
+    const double* Ff = F + static_cast<std::size_t>(f) * NV;
+    if (m.faces[f].owner == c)
+      for (int k = 0; k < NV; ++k) r[k] += Ff[k];
+    else
+      for (int k = 0; k < NV; ++k) r[k] -= Ff[k];
+  }
+}
+
+using D1 = Dual<1>;
+
+inline D1 dual1(double v, double d) {
+  D1 r(v);
+  r.d[0] = d;
+  return r;
+}
+
+/// Face-average gradients of (u, v, T, nu_tilde) with their directional derivatives.
+inline DualGradients<D1> dual_gradient_block(const Vec2* gL, const Vec2* dgL, const Vec2* gR,
+                                             const Vec2* dgR, int nv) {
+  DualGradients<D1> G;
+  const int idx[4] = {1, 2, nv, 4};
+  for (int j = 0; j < 4; ++j) {
+    if (j == 3 && nv != 5) break;
+    const int k = idx[j];
+    for (int i = 0; i < 2; ++i)
+      G(i, j) = gR ? dual1(0.5 * (gL[k][i] + gR[k][i]), 0.5 * (dgL[k][i] + dgR[k][i]))
+                   : dual1(gL[k][i], dgL[k][i]);
+  }
+  return G;
+}
+
+/// reconstruct() with the directional derivative: W, dW cell values, g, dg their gradients.
+template <int NV>
+State<D1, NV> reconstruct_dual(const double* W, const double* dW, const Vec2* g, const Vec2* dg,
+                               const Vec2& r, bool sa_first) {
+  State<D1, NV> w;
+  for (int k = 0; k < NV; ++k) w[k] = dual1(W[k] + g[k].dot(r), dW[k] + dg[k].dot(r));
+  if constexpr (NV == 5)
+    if (sa_first) w[4] = dual1(W[4], dW[4]);
+  if (!(w[0].v > 0.0) || !(w[3].v > 0.0))
+    for (int k = 0; k < NV; ++k) w[k] = dual1(W[k], dW[k]);
   return w;
 }
 
@@ -185,6 +236,12 @@ void FiniteVolume::set_exact_state(const ExactState& w) {
 
 void FiniteVolume::set_lift_coefficient(double cl) {
   for (auto& bc : m_bcs) bc->set_lift_coefficient(cl);
+}
+
+bool FiniteVolume::uses_lift_coefficient() const {
+  for (const auto& bc : m_bcs)
+    if (bc->uses_lift_coefficient()) return true;
+  return false;
 }
 
 void FiniteVolume::integrate_source() {
@@ -380,15 +437,7 @@ void FiniteVolume::assemble(const double* U, double* R, bool second_order, const
 #pragma omp parallel for schedule(static)
   for (int c = 0; c < nc; ++c) {
     double* r = R + static_cast<std::size_t>(c) * NV;
-    for (int k = 0; k < NV; ++k) r[k] = 0.0;
-    for (int s = m_mesh.cell_offsets[c]; s < m_mesh.cell_offsets[c + 1]; ++s) {
-      const int f = m_mesh.cell_faces[s];
-      const double* F = m_flux.data() + static_cast<std::size_t>(f) * NV;
-      if (m_mesh.faces[f].owner == c)
-        for (int k = 0; k < NV; ++k) r[k] += F[k];
-      else
-        for (int k = 0; k < NV; ++k) r[k] -= F[k];
-    }
+    net_face_flux<NV>(m_mesh, c, m_flux.data(), r);
     if (sa) {
       const Vec2* g = m_grad.data() + static_cast<std::size_t>(c) * NG;
       SaSourceInputs in;
@@ -415,6 +464,175 @@ void FiniteVolume::residual(const Eigen::VectorXd& U, Eigen::VectorXd& R) {
     assemble<5>(U.data(), R.data(), true, U.data());
   else
     assemble<4>(U.data(), R.data(), true, U.data());
+}
+
+bool FiniteVolume::jacobian_vector(const Eigen::VectorXd& U, const Eigen::VectorXd& V,
+                                   Eigen::VectorXd& JV) {
+  if (U.size() != n_unknowns() || V.size() != n_unknowns())
+    throw std::invalid_argument("FiniteVolume::jacobian_vector: U or V has the wrong size");
+  if (m_num.limiter != Limiter::none) return false;
+  JV.resize(n_unknowns());
+  if (m_nv == 5)
+    jacobian_vector_t<5>(U.data(), V.data(), JV.data());
+  else
+    jacobian_vector_t<4>(U.data(), V.data(), JV.data());
+  return true;
+}
+
+template <int NV>
+void FiniteVolume::jacobian_vector_t(const double* U, const double* V, double* JV) {
+  constexpr int NG = NV + 1;
+  check_ready();
+  const int nc = m_mesh.n_cells(), nf = m_mesh.n_faces(), nif = m_mesh.n_interior_faces;
+  const std::size_t ncv = static_cast<std::size_t>(nc) * NV;
+  JvBuffers& b = m_jv;
+  b.W.resize(ncv);
+  b.dW.resize(ncv);
+  b.qc.resize(static_cast<std::size_t>(nc) * NG);
+  b.dqc.resize(b.qc.size());
+  b.qb.resize(static_cast<std::size_t>(nf - nif) * NG);
+  b.dqb.resize(b.qb.size());
+  b.grad.resize(b.qc.size());
+  b.dgrad.resize(b.qc.size());
+  b.dflux.resize(static_cast<std::size_t>(nf) * NV);
+  const auto cell_state = [&](int c) {
+    State<D1, NV> u;
+    for (int k = 0; k < NV; ++k) {
+      const std::size_t i = static_cast<std::size_t>(c) * NV + k;
+      u[k] = dual1(U[i], V[i]);
+    }
+    return u;
+  };
+  const auto store = [](const State<D1, NV>& w, const Gas& gas, double* q, double* dq) {
+    for (int k = 0; k < NV; ++k) {
+      q[k] = w[k].v;
+      dq[k] = w[k].d[0];
+    }
+    const D1 T = temperature<D1>(w[0], w[3], gas);
+    q[NV] = T.v;
+    dq[NV] = T.d[0];
+  };
+
+  // Gradient fields of the primitive variables and T, and their directional derivatives (the
+  // gradient operator is linear, so the derivative of a gradient is the gradient of the
+  // derivatives).
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    const State<D1, NV> w = to_primitive<D1, NV>(cell_state(c), m_gas);
+    for (int k = 0; k < NV; ++k) {
+      b.W[static_cast<std::size_t>(c) * NV + k] = w[k].v;
+      b.dW[static_cast<std::size_t>(c) * NV + k] = w[k].d[0];
+    }
+    store(w, m_gas, b.qc.data() + static_cast<std::size_t>(c) * NG,
+          b.dqc.data() + static_cast<std::size_t>(c) * NG);
+  }
+#pragma omp parallel for schedule(static)
+  for (int f = nif; f < nf; ++f) {
+    const mesh::Face& fc = m_mesh.faces[f];
+    const State<D1, NV> Ui = cell_state(fc.owner);
+    State<D1, NV> Ub;
+    m_bcs[fc.tag]->state(boundary_face(f), Ui, Ub);
+    State<D1, NV> w = to_primitive<D1, NV>(Ub, m_gas);
+    if (m_bcs[fc.tag]->ghost()) {
+      const State<D1, NV> wi = to_primitive<D1, NV>(Ui, m_gas);
+      for (int k = 0; k < NV; ++k) w[k] = 0.5 * (w[k] + wi[k]);
+    }
+    store(w, m_gas, b.qb.data() + static_cast<std::size_t>(f - nif) * NG,
+          b.dqb.data() + static_cast<std::size_t>(f - nif) * NG);
+  }
+  m_lsq.compute(m_mesh, NG, b.qc.data(), b.qb.data(), b.grad.data());
+  m_lsq.compute(m_mesh, NG, b.dqc.data(), b.dqb.data(), b.dgrad.data());
+
+  const bool sa_first = m_num.sa_convection == SaConvection::first;
+  const FaceCtx ctx{&m_gas, &m_visc, &m_flow.sa, m_num.flux, m_num.roe, m_flow.viscous()};
+  const auto prim = [&](int c) {
+    State<D1, NV> w;
+    for (int k = 0; k < NV; ++k) {
+      const std::size_t i = static_cast<std::size_t>(c) * NV + k;
+      w[k] = dual1(b.W[i], b.dW[i]);
+    }
+    return w;
+  };
+
+#pragma omp parallel for schedule(static)
+  for (int f = 0; f < nf; ++f) {
+    const mesh::Face& fc = m_mesh.faces[f];
+    const int L = fc.owner;
+    const Vec2& xf = m_mesh.face_centroid[f];
+    const Vec2& n = m_mesh.face_normal[f];
+    const double len = m_mesh.face_length[f];
+    const std::size_t oL = static_cast<std::size_t>(L);
+    const Vec2* gL = b.grad.data() + oL * NG;
+    const Vec2* dgL = b.dgrad.data() + oL * NG;
+    double* out = b.dflux.data() + static_cast<std::size_t>(f) * NV;
+    State<D1, NV> F;
+    if (fc.neighbour >= 0) {
+      const int Rc = fc.neighbour;
+      const std::size_t oR = static_cast<std::size_t>(Rc);
+      const Vec2* gR = b.grad.data() + oR * NG;
+      const Vec2* dgR = b.dgrad.data() + oR * NG;
+      const State<D1, NV> UL = to_conservative<D1, NV>(
+          reconstruct_dual<NV>(b.W.data() + oL * NV, b.dW.data() + oL * NV, gL, dgL,
+                               xf - m_mesh.cell_centroid[L], sa_first),
+          m_gas);
+      const State<D1, NV> UR = to_conservative<D1, NV>(
+          reconstruct_dual<NV>(b.W.data() + oR * NV, b.dW.data() + oR * NV, gR, dgR,
+                               xf - m_mesh.cell_centroid[Rc], sa_first),
+          m_gas);
+      const FaceMotion fm{n, m_face_speed[f] / len};
+      F = m_num.flux == InviscidScheme::roe ? roe_flux_t<D1, NV>(UL, UR, fm, m_gas, m_num.roe)
+                                            : hllc_flux_t<D1, NV>(UL, UR, fm, m_gas);
+      if (ctx.viscous) {
+        const DualGradients<D1> avg = dual_gradient_block(gL, dgL, gR, dgR, NV);
+        const State<D1, NV> WL = prim(L), WR = prim(Rc);
+        State<D1, NV> wf;
+        for (int k = 0; k < NV; ++k) wf[k] = 0.5 * (WL[k] + WR[k]);
+        const auto gq = face_gradient_t<D1, DualGradients<D1>>(
+            avg, gradient_variables_t<D1, NV>(WL, m_gas), gradient_variables_t<D1, NV>(WR, m_gas),
+            m_mesh.cell_centroid[Rc] - m_mesh.cell_centroid[L]);
+        const State<D1, NV> Fv = viscous_flux_t<D1, NV>(wf, gq, n, m_gas, m_visc, m_flow.sa);
+        for (int k = 0; k < NV; ++k) F[k] -= Fv[k];
+      }
+      for (int k = 0; k < NV; ++k) out[k] = F[k].d[0] * len;
+    } else {
+      const Vec2 d = xf - m_mesh.cell_centroid[L];
+      const State<D1, NV> Uc = cell_state(L);
+      const State<D1, NV> Uin = to_conservative<D1, NV>(
+          reconstruct_dual<NV>(b.W.data() + oL * NV, b.dW.data() + oL * NV, gL, dgL, d, sa_first),
+          m_gas);
+      F = boundary_flux<D1, NV, DualGradients<D1>>(
+          *m_bcs[fc.tag], boundary_face(f), Uin, Uc, false,
+          dual_gradient_block(gL, dgL, nullptr, nullptr, NV), d, len, ctx);
+      for (int k = 0; k < NV; ++k) out[k] = F[k].d[0];
+    }
+  }
+
+  const auto sa_variant = m_flow.sa_variant;
+#pragma omp parallel for schedule(static)
+  for (int c = 0; c < nc; ++c) {
+    double* r = JV + static_cast<std::size_t>(c) * NV;
+    net_face_flux<NV>(m_mesh, c, b.dflux.data(), r);
+    if constexpr (NV == 5) {
+      const std::size_t o = static_cast<std::size_t>(c) * NG;
+      const Vec2* g = b.grad.data() + o;
+      const Vec2* dg = b.dgrad.data() + o;
+      const auto dot = [&](int i, int j) {
+        return dual1(g[i].dot(g[j]), dg[i].dot(g[j]) + g[i].dot(dg[j]));
+      };
+      SaSourceInputsT<D1> in;
+      in.vorticity = abs(dual1(g[2][0] - g[1][1], dg[2][0] - dg[1][1]));
+      in.wall_distance = m_wall_distance[c];
+      in.grad_rho_dot_grad_nt = dot(0, 4);
+      in.grad_nt_sq = dot(4, 4);
+      const State<D1, NV> w = prim(c);
+      const D1 mu = m_visc.mu<D1>(temperature<D1>(w[0], w[3], m_gas));
+      const D1 q =
+          sa_variant == SaVariant::ft2
+              ? sa_source<SaWithFt2, D1, SaSourceInputsT<D1>>(w[0], w[4], mu, in, m_flow.sa)
+              : sa_source<SaNoFt2, D1, SaSourceInputsT<D1>>(w[0], w[4], mu, in, m_flow.sa);
+      r[4] -= q.d[0] * m_mesh.cell_area[c];
+    }
+  }
 }
 
 void FiniteVolume::residual_first_order(const Eigen::VectorXd& U, Eigen::VectorXd& R,

@@ -89,6 +89,13 @@ class FiniteVolume final : public DiscreteSystem {
   /// "cell N at (x, y)" (centroid in the current mesh position, chords).
   std::string describe_cell(int cell) const override;
 
+  /// The exact directional derivative JV = (dR/dU)(U) V of the second-order residual (forward-
+  /// mode dual numbers with one direction through the gradients, reconstruction, fluxes,
+  /// boundary states and the SA source; no differencing error). False, and JV untouched, with
+  /// the Venkatakrishnan limiter (its derivative is not carried): difference `residual` then.
+  bool jacobian_vector(const Eigen::VectorXd& U, const Eigen::VectorXd& V,
+                       Eigen::VectorXd& JV) override;
+
   /// First-order residual (no reconstruction). The gradients entering the viscous face
   /// gradient and the SA source come from `U_gradients` (nullptr: from U).
   void residual_first_order(const Eigen::VectorXd& U, Eigen::VectorXd& R,
@@ -108,6 +115,8 @@ class FiniteVolume final : public DiscreteSystem {
   void set_exact_state(const ExactState& w);
   /// Lift coefficient for point-vortex far fields.
   void set_lift_coefficient(double cl);
+  /// True when some boundary condition takes the lift coefficient (point-vortex far field).
+  bool uses_lift_coefficient() const;
 
   /// Uniform freestream field (conservative).
   Eigen::VectorXd freestream_field() const;
@@ -142,6 +151,8 @@ class FiniteVolume final : public DiscreteSystem {
   template <int NV>
   void jacobian_t(const double* U, linalg::BlockSparseMatrix& J);
   template <int NV>
+  void jacobian_vector_t(const double* U, const double* V, double* JV);
+  template <int NV>
   void spectral_t(const double* U, std::vector<double>& lambda);
   template <int NV>
   WallOutputs wall_t(const double* U);
@@ -158,6 +169,12 @@ class FiniteVolume final : public DiscreteSystem {
   Gas m_gas;
   ViscosityLaw m_visc;
   LeastSquaresGradient m_lsq;
+  /// Work arrays of jacobian_vector (values and directional derivatives; kept apart from the
+  /// residual's, whose face fluxes and gradients stay those of the last residual call).
+  struct JvBuffers {
+    std::vector<double> W, dW, qc, dqc, qb, dqb, dflux;
+    std::vector<Vec2> grad, dgrad;
+  } m_jv;
   linalg::BlockSparseMatrix m_pattern;
   std::vector<int> m_offdiag_slot;  ///< per cell_faces slot: Jacobian slot of (c, neighbour)
   std::vector<double> m_wall_distance;

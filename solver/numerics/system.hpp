@@ -34,6 +34,13 @@ class DiscreteSystem {
   /// R(U), second-order scheme. U and R have n_unknowns() entries; they must not alias.
   virtual void residual(const Eigen::VectorXd& U, Eigen::VectorXd& R) = 0;
 
+  /// JV = (dR/dU)(U) V exactly (no differencing), when the system provides it: returns false
+  /// otherwise, and the Newton solvers then difference `residual`.
+  virtual bool jacobian_vector(const Eigen::VectorXd& /*U*/, const Eigen::VectorXd& /*V*/,
+                               Eigen::VectorXd& /*JV*/) {
+    return false;
+  }
+
   /// An empty matrix with the pattern of the first-order Jacobian (built once per mesh).
   virtual linalg::BlockSparseMatrix pattern() const = 0;
 

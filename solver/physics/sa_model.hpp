@@ -90,20 +90,23 @@ inline S sa_eddy_viscosity(const S& rho, const S& nu_tilde, const S& mu, const S
   return rho * nu_tilde * sa_fv1<S>(nu_tilde * rho / mu, c);
 }
 
-/// Frozen (non-differentiated) inputs of the SA source at one cell.
-struct SaSourceInputs {
-  double vorticity = 0.0;             ///< |omega| = |dv/dx - du/dy|, >= 0
-  double wall_distance = 1.0;         ///< d > 0
-  double grad_rho_dot_grad_nt = 0.0;  ///< grad rho . grad nu_tilde
-  double grad_nt_sq = 0.0;            ///< |grad nu_tilde|^2
+/// Inputs of the SA source at one cell besides the cell state: frozen numbers (T = double, the
+/// residual and the preconditioner's source Jacobian) or duals carrying the direction of the
+/// exact Jacobian-vector product (T = Dual<1>; the gradients depend on the neighbours' states).
+template <class T>
+struct SaSourceInputsT {
+  T vorticity = T(0.0);             ///< |omega| = |dv/dx - du/dy|, >= 0
+  double wall_distance = 1.0;       ///< d > 0
+  T grad_rho_dot_grad_nt = T(0.0);  ///< grad rho . grad nu_tilde
+  T grad_nt_sq = T(0.0);            ///< |grad nu_tilde|^2
 };
+using SaSourceInputs = SaSourceInputsT<double>;
 
 /// SA source Q per unit volume in the rho nu_tilde equation (file comment), for density rho,
 /// working variable nt = nu_tilde, laminar viscosity mu. Policy Ft2 is SaNoFt2 or SaWithFt2.
-template <class Ft2, class S>
-inline S sa_source(const S& rho, const S& nt, const S& mu, const SaSourceInputs& in,
-                   const SaConstants& c) {
-  const double omega = in.vorticity;
+template <class Ft2, class S, class In = SaSourceInputs>
+inline S sa_source(const S& rho, const S& nt, const S& mu, const In& in, const SaConstants& c) {
+  const S omega(in.vorticity);
   const double d2 = in.wall_distance * in.wall_distance;
   const double k2d2 = c.kappa * c.kappa * d2;
   const S nu = mu / rho;
@@ -120,7 +123,7 @@ inline S sa_source(const S& rho, const S& nt, const S& mu, const SaSourceInputs&
   const S fv2 = 1.0 - chi / (1.0 + chi * fv1);
   const S s_bar = nt * fv2 / k2d2;
   S s_tilde;
-  if (value(s_bar) >= -c.c2 * omega) {
+  if (value(s_bar) >= -c.c2 * value(omega)) {
     s_tilde = omega + s_bar;
   } else {
     // TMR note 1(c): keeps S_tilde >= 0.1 Omega > 0 without clipping.

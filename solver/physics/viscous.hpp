@@ -31,6 +31,14 @@ namespace flow {
 /// Gradients of (u, v, T, nt): column j holds d q_j/dx, d q_j/dy.
 using Gradients = Eigen::Matrix<double, 2, 4>;
 
+/// The same with a scalar type S (dual numbers): g(i, j) = d q_j / dx_i.
+template <class S>
+struct DualGradients {
+  std::array<std::array<S, 4>, 2> g{};
+  const S& operator()(int i, int j) const { return g[i][j]; }
+  S& operator()(int i, int j) { return g[i][j]; }
+};
+
 /// Gradient variables q = (u, v, T, nt) of a primitive state (nt = 0 when NV = 4).
 template <class S, int NV>
 inline std::array<S, 4> gradient_variables_t(const State<S, NV>& W, const Gas& g) {
@@ -73,16 +81,16 @@ inline Vec<NV> viscous_face_state(const Vec<NV>& UL, const Vec<NV>& UR, const Ga
   return Eigen::Map<const Vec<NV>>(w.data());
 }
 
-/// Corrected face gradient (file comment), templated: avg(2x4) frozen, qL, qR, d (L -> R).
-template <class S>
-inline std::array<std::array<S, 2>, 4> face_gradient_t(const Gradients& avg,
-                                                       const std::array<S, 4>& qL,
+/// Corrected face gradient (file comment), templated: avg(2x4) frozen (Gradients) or of the
+/// scalar type (DualGradients, for the Jacobian-vector product), qL, qR, d (L -> R).
+template <class S, class Avg = Gradients>
+inline std::array<std::array<S, 2>, 4> face_gradient_t(const Avg& avg, const std::array<S, 4>& qL,
                                                        const std::array<S, 4>& qR, const Vec2& d) {
   const double len = d.norm();
   const Vec2 e = d / len;
   std::array<std::array<S, 2>, 4> gf;
   for (int j = 0; j < 4; ++j) {
-    const double along = avg(0, j) * e[0] + avg(1, j) * e[1];
+    const auto along = avg(0, j) * e[0] + avg(1, j) * e[1];
     const S jump = (qR[j] - qL[j]) / len - along;
     gf[j][0] = avg(0, j) + jump * e[0];
     gf[j][1] = avg(1, j) + jump * e[1];

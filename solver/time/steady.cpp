@@ -33,6 +33,10 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   // 9 / 285 / 4 with fixed 1e-3 (docs/time-and-ale.md).
   d.gmres_tolerance = 1e-4;
   d.gmres_tolerance_max = 1e-3;
+  // The time term keeps the diagonal large, so the difference's rounding noise does not stall
+  // GMRES here; the exact product took the same iterations and 8 % more time per step on the
+  // quick open case (docs/numerics-steady.md, section 1).
+  d.jacobian_vector = "finite_difference";
   d.gmres_density_check = true;
   // Measured on the level-1 closed loop (PCACi, 10 steps from t = 0.78 and from t = 40): the
   // first Newton iterate's update leaves a nonlinear remainder of about 1e-3 of rms[Rho], so
@@ -127,6 +131,13 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
       "row scaling of the linear system: unknown = each equation's rows divided by the rms of its "
       "unknown, like the columns; residual = divided by the rms of its current residual (every "
       "equation with the same weight; measured worse at impulsive starts, docs/time-and-ale.md)");
+  o.jacobian_vector = s.choice(
+      "jacobian_vector", {"exact", "finite_difference"}, d.jacobian_vector,
+      "Jacobian-vector products of the second-order residual inside GMRES: exact = forward-mode "
+      "dual numbers (falls back to finite_difference with the Venkatakrishnan limiter); "
+      "finite_difference = (R(U + eps v) - R(U)) / eps, whose rounding noise (about 1e-8 of "
+      "the face fluxes) stalls GMRES at large CFL on grids with large far-field faces "
+      "(docs/verification-steady.md)");
   o.gmres_density_check = s.boolean(
       "gmres_density_check", d.gmres_density_check,
       "after each GMRES solve whose forcing term is at its tightest (gmres_tolerance), compare "
@@ -473,6 +484,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
 
   ensure_analyzed();
   m_residual_evals = 0;
+  m_jacobian_vector_evals = 0;
 
   SteadyResult res;
   Eigen::VectorXd F(n);
@@ -569,6 +581,7 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
       else
         m_row = m_scale;
       const double unorm = U.cwiseQuotient(m_scale).norm();
+      const bool exact_jv = m_opt.jacobian_vector == "exact";
       const linalg::LinearOperator op = [&](const double* x, double* y) {
         Eigen::Map<const Eigen::VectorXd> ys(x, n);
         Eigen::Map<Eigen::VectorXd> w(y, n);
@@ -577,8 +590,13 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
           w.setZero();
           return;
         }
-        const double eps = sqrt_eps * (1.0 + unorm) / ynorm;
         m_v = m_scale.cwiseProduct(ys);
+        if (exact_jv && m_sys.jacobian_vector(U, m_v, m_rp)) {
+          ++m_jacobian_vector_evals;
+          w = (m_diag.cwiseProduct(m_v) + m_rp).cwiseQuotient(m_row);
+          return;
+        }
+        const double eps = sqrt_eps * (1.0 + unorm) / ynorm;
         m_up = U + eps * m_v;
         m_sys.residual(m_up, m_rp);
         ++m_residual_evals;
@@ -746,6 +764,20 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
     penalty = std::min(1.0, penalty * m_opt.cfl_recovery);
     hist.last_step_failed = false;
     ++res.iterations;
+    if (m_update && m_update(U)) {
+      // The system changed with the state (a point-vortex far field took the new CL): the
+      // residual of the accepted state is evaluated again, so the stop rule and the next step
+      // see the current system.
+      std::string w;
+      if (!evaluate(U, time, F, m_r, &w))
+        throw SteadySolverError(
+            "steady solver: the residual after the system update is not "
+            "finite (" +
+            w + ")");
+      rms_per_equation(F, rms);
+      norm = rms[0];
+      norm_max = std::max(norm_max, norm);
+    }
 
     rec = SteadyIterate{};
     rec.iteration = res.iterations;
@@ -776,12 +808,14 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
   res.drop_from_first = ratio(norm, norm0);
   res.drop_from_max = ratio(norm, norm_max);
   res.residual_evaluations = m_residual_evals;
+  res.jacobian_vector_evaluations = m_jacobian_vector_evals;
   return res;
 }
 
 SteadyResult solve_steady(DiscreteSystem& system, Eigen::VectorXd& U, const SteadyOptions& options,
-                          const SteadyMonitor& monitor) {
+                          const SteadyMonitor& monitor, const SystemUpdate& update) {
   NewtonKrylovSolver solver(system, options);
+  solver.set_system_update(update);
   return solver.solve(U, nullptr, monitor);
 }
 

@@ -13,12 +13,15 @@
 ///
 /// with local pseudo-time steps dtau_i = CFL A_i / lambda_i (lambda_i from
 /// DiscreteSystem::spectral_radius), J = dR/dU of the full second-order scheme applied
-/// matrix-free as a forward finite-difference directional derivative
+/// matrix-free (`jacobian_vector`): exactly, by DiscreteSystem::jacobian_vector (dual numbers;
+/// the [steady] default), or as a forward finite-difference directional derivative
 ///
 ///     J v ~ (R(U + eps v) - R(U)) / eps,   eps = sqrt(eps_mach) (1 + ||U||_2) / ||v||_2
 ///
-/// (Knoll & Keyes, J. Comput. Phys. 193:357-397, 2004, eq. 14), by restarted right-preconditioned
-/// GMRES (linalg::Gmres).
+/// (Knoll & Keyes, J. Comput. Phys. 193:357-397, 2004, eq. 14; the [time.newton] default), by
+/// restarted right-preconditioned GMRES (linalg::Gmres). The difference carries rounding noise
+/// of about eps_mach / eps of each cell's face fluxes, which stalls GMRES at large CFL on grids
+/// with large far-field faces (docs/numerics-steady.md, section 1).
 ///
 /// Variable scaling: the unknowns differ by orders of magnitude (RANS-SA: rho ~ 1, rho E ~ 50,
 /// rho nu_tilde ~ 1e-7 .. 1e-4), so GMRES solves the similar system
@@ -134,6 +137,9 @@ struct SteadyOptions {
   /// residual, every equation with the same weight in the GMRES norm (measured worse at
   /// impulsive starts, file comment).
   std::string row_scaling = "unknown";
+  /// The Jacobian-vector products inside GMRES (file comment): "exact" (dual numbers, when the
+  /// system provides them; DiscreteSystem::jacobian_vector) or "finite_difference".
+  std::string jacobian_vector = "exact";
   /// Density check of the linear solves whose forcing term eta is at its tightest
   /// (gmres_tolerance; file comment): when the density rows of the final linear residual exceed
   /// eta * rms[Rho], continue GMRES from its solution with a tolerance tightened by the missing
@@ -273,20 +279,25 @@ struct SteadyIterate {
 
 /// Called after every accepted step (and once for the initial state).
 using SteadyMonitor = std::function<void(const SteadyIterate&)>;
+/// Called with the state after every accepted step; returns true when it changed the system
+/// (e.g. fed the new lift coefficient to a point-vortex far field), so that the solver
+/// evaluates the residual of that state again.
+using SystemUpdate = std::function<bool(const Eigen::VectorXd& U)>;
 
 /// Outcome of NewtonKrylovSolver::solve.
 struct SteadyResult {
-  bool converged = false;              ///< the orders or the floor were reached
-  int iterations = 0;                  ///< accepted steps
-  int failed_steps = 0;                ///< rejected attempts in total
-  int factorizations = 0;              ///< numeric factorizations of the preconditioner
-  int linear_iterations = 0;           ///< GMRES iterations in total
-  int residual_evaluations = 0;        ///< calls of DiscreteSystem::residual
-  double relative_drop = 1.0;          ///< final ||F_rho|| / ||F_rho||_ref (residual_reference)
-  double drop_from_first = 1.0;        ///< final ||F_rho|| / ||F_rho,0||
-  double drop_from_max = 1.0;          ///< final ||F_rho|| / max_k ||F_rho,k||
-  std::vector<double> rms;             ///< final rms per equation
-  std::vector<SteadyIterate> history;  ///< every monitor record
+  bool converged = false;               ///< the orders or the floor were reached
+  int iterations = 0;                   ///< accepted steps
+  int failed_steps = 0;                 ///< rejected attempts in total
+  int factorizations = 0;               ///< numeric factorizations of the preconditioner
+  int linear_iterations = 0;            ///< GMRES iterations in total
+  int residual_evaluations = 0;         ///< calls of DiscreteSystem::residual
+  int jacobian_vector_evaluations = 0;  ///< exact Jacobian-vector products (jacobian_vector)
+  double relative_drop = 1.0;           ///< final ||F_rho|| / ||F_rho||_ref (residual_reference)
+  double drop_from_first = 1.0;         ///< final ||F_rho|| / ||F_rho,0||
+  double drop_from_max = 1.0;           ///< final ||F_rho|| / max_k ||F_rho,k||
+  std::vector<double> rms;              ///< final rms per equation
+  std::vector<SteadyIterate> history;   ///< every monitor record
 };
 
 /// Pseudo-transient Newton-Krylov solver bound to one DiscreteSystem (not owned; must outlive
@@ -303,6 +314,8 @@ class NewtonKrylovSolver {
   SteadyResult solve(Eigen::VectorXd& U, const TimeTerm* time = nullptr,
                      const SteadyMonitor& monitor = {});
 
+  /// See SystemUpdate (empty: none).
+  void set_system_update(SystemUpdate update) { m_update = std::move(update); }
   const SteadyOptions& options() const { return m_opt; }
   /// Policy state carried between solves (reuse_across_steps).
   const RefactorHistory& refactor_history() const { return m_hist; }
@@ -336,7 +349,9 @@ class NewtonKrylovSolver {
   linalg::BlockSparseMatrix m_jac;
   bool m_analyzed = false;
   RefactorHistory m_hist;
+  SystemUpdate m_update;
   int m_residual_evals = 0;
+  int m_jacobian_vector_evals = 0;
   Eigen::VectorXd m_r, m_rp, m_up, m_diag, m_dU, m_rhs, m_trial, m_ftrial, m_scale, m_row, m_v;
   Eigen::VectorXd m_trial2, m_ftrial2, m_rp2;  // backtracking line search
   std::vector<double> m_lambda;
@@ -344,6 +359,6 @@ class NewtonKrylovSolver {
 
 /// Convenience: steady state of `system` from the initial guess U (F = R).
 SteadyResult solve_steady(DiscreteSystem& system, Eigen::VectorXd& U, const SteadyOptions& options,
-                          const SteadyMonitor& monitor = {});
+                          const SteadyMonitor& monitor = {}, const SystemUpdate& update = {});
 
 }  // namespace flow

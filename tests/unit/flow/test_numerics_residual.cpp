@@ -47,6 +47,25 @@ std::vector<std::unique_ptr<flow::BoundaryCondition>> make_bcs(
   return v;
 }
 
+/// Unit square of nx x ny mixed cells, nodes perturbed by 0.2 of the spacing.
+mesh::Mesh2D perturbed_rectangle(int nx, int ny) {
+  mesh::RectangleSpec spec;
+  spec.nx = nx;
+  spec.ny = ny;
+  spec.pattern = mesh::CellPattern::mixed;
+  spec.perturbation = 0.2;
+  return mesh::rectangle(spec);
+}
+
+/// The wall distance of the tags whose condition is a wall (none: nothing to do).
+void add_wall_distance(mesh::Mesh2D& m,
+                       const std::vector<std::unique_ptr<flow::BoundaryCondition>>& bcs) {
+  std::vector<std::string> walls;
+  for (int t = 0; t < m.n_tags(); ++t)
+    if (bcs[t]->is_wall()) walls.push_back(m.tags[t]);
+  if (!walls.empty()) m.compute_wall_distance(walls);
+}
+
 /// Smooth non-uniform state around the freestream (primitive perturbations of a few percent).
 Eigen::VectorXd smooth_field(const flow::FiniteVolume& fv, double amp) {
   const auto& m = fv.mesh();
@@ -190,19 +209,10 @@ class FirstOrderJacobian : public ::testing::TestWithParam<JacCase> {};
 
 TEST_P(FirstOrderJacobian, MatchesFiniteDifferences) {
   const JacCase jc = GetParam();
-  mesh::RectangleSpec spec;
-  spec.nx = 4;
-  spec.ny = 3;
-  spec.pattern = mesh::CellPattern::mixed;
-  spec.perturbation = 0.2;
-  mesh::Mesh2D m = mesh::rectangle(spec);
+  mesh::Mesh2D m = perturbed_rectangle(4, 3);
   const flow::FlowConfig f = make_flow(jc.physics, 0.3, 50.0, 10.0);
   auto bcs = make_bcs(jc.bcs, f);
-  std::vector<std::string> walls;
-  for (int t = 0; t < m.n_tags(); ++t) {
-    if (bcs[t]->is_wall()) walls.push_back(m.tags[t]);
-  }
-  if (!walls.empty()) m.compute_wall_distance(walls);
+  add_wall_distance(m, bcs);
   flow::FiniteVolume fv(m, f, make_numerics(jc.numerics), std::move(bcs));
   // A moving grid (arbitrary face speeds) exercises the grid-velocity terms as well.
   std::vector<double> vg(m.n_faces());
@@ -251,6 +261,107 @@ INSTANTIATE_TEST_SUITE_P(
                       JacCase{"laminar", kBcsA, ""}, JacCase{"laminar", kBcsB, ""},
                       JacCase{"rans_sa", kBcsA, ""}, JacCase{"rans_sa", kBcsB, ""},
                       JacCase{"rans_sa", kBcsA, "low_mach_fix = \"rieper\""}));
+
+// ---------------------------------------------------------------------------------------------
+// The exact Jacobian-vector product of the second-order residual (dual numbers) against a
+// central difference of residual() along the same direction. Central differences with a step
+// of 1e-6 of each variable's scale are accurate to ~1e-9 of the largest entry for these smooth
+// states (truncation h^2 ~ 1e-12, rounding 1e-16/1e-6 = 1e-10), so a 1e-6 bound leaves room
+// while any missing term (a gradient path, a boundary state, a source input) shows as O(1).
+struct JvCase {
+  std::string physics;
+  std::vector<std::string> bcs;  ///< left, right, bottom, top
+  std::string numerics;
+  std::string flow_extra;
+  bool negative_nu_tilde = false;  ///< SA-neg branch in some cells
+};
+class ExactJacobianVector : public ::testing::TestWithParam<JvCase> {};
+
+TEST_P(ExactJacobianVector, MatchesCentralDifferencesOfTheSecondOrderResidual) {
+  const JvCase jc = GetParam();
+  mesh::Mesh2D m = perturbed_rectangle(5, 4);
+  const flow::FlowConfig f = make_flow(jc.physics, 0.3, 50.0, 10.0, jc.flow_extra);
+  auto bcs = make_bcs(jc.bcs, f);
+  add_wall_distance(m, bcs);
+  flow::FiniteVolume fv(m, f, make_numerics(jc.numerics), std::move(bcs));
+  fv.set_lift_coefficient(0.8);  // point-vortex far fields (others ignore it)
+  std::vector<double> vg(m.n_faces());
+  for (int i = 0; i < m.n_faces(); ++i) vg[i] = 0.05 * std::sin(1.0 + i) * m.face_length[i];
+  if (jc.physics != "euler") fv.set_face_grid_speed(vg);
+  Eigen::VectorXd U = smooth_field(fv, 0.05);
+  const int nv = fv.n_var(), nc = fv.n_cells();
+  if (jc.negative_nu_tilde) {
+    Eigen::VectorXd W;
+    fv.to_primitive_field(U, W);
+    const double nt = f.freestream.nu_tilde;
+    for (int c = 0; c < nc; ++c) W[c * nv + 4] = nt * (1.0 + 3.0 * std::sin(2.0 * c + 0.5));
+    fv.to_conservative_field(W, U);
+  }
+  // Direction: O(1) relative changes of every variable (scaled like the Newton solver's).
+  Eigen::VectorXd V(U.size());
+  for (int i = 0; i < U.size(); ++i) {
+    const int k = i % nv;
+    double scale = 0.0;
+    for (int c = 0; c < nc; ++c) scale = std::max(scale, std::abs(U[c * nv + k]));
+    V[i] = scale * std::sin(0.37 * i + 0.1 * k + 0.2);
+  }
+  Eigen::VectorXd JV;
+  ASSERT_TRUE(fv.jacobian_vector(U, V, JV));
+  const double h = 1e-6;
+  Eigen::VectorXd Rp, Rm;
+  fv.residual(U + h * V, Rp);
+  fv.residual(U - h * V, Rm);
+  const Eigen::VectorXd fd = (Rp - Rm) / (2.0 * h);
+  double worst = 0.0;
+  for (int k = 0; k < nv; ++k) {
+    double scale = 1e-300, err = 0.0;
+    for (int c = 0; c < nc; ++c) {
+      scale = std::max(scale, std::abs(fd[c * nv + k]));
+      err = std::max(err, std::abs(JV[c * nv + k] - fd[c * nv + k]));
+    }
+    worst = std::max(worst, err / scale);
+    EXPECT_LT(err / scale, 1e-6) << jc.physics << " " << jc.numerics << " equation " << k;
+  }
+  // The product must not disturb the residual's own state (face fluxes of the last residual).
+  Eigen::VectorXd R0, R1;
+  fv.residual(U, R0);
+  const std::vector<double> flux0 = fv.face_flux();
+  ASSERT_TRUE(fv.jacobian_vector(U, V, JV));
+  EXPECT_EQ(fv.face_flux(), flux0);
+  fv.residual(U, R1);
+  EXPECT_EQ((R1 - R0).cwiseAbs().maxCoeff(), 0.0);
+}
+
+const std::vector<std::string> kBcsPv = {"type = \"farfield\"\npoint_vortex = true",
+                                         "type = \"outflow\"", "type = \"wall\"",
+                                         "type = \"symmetry\""};
+
+INSTANTIATE_TEST_SUITE_P(
+    Cases, ExactJacobianVector,
+    ::testing::Values(JvCase{"euler", kBcsA, "", "", false},
+                      JvCase{"euler", kBcsB, "flux = \"hllc\"", "", false},
+                      JvCase{"laminar", kBcsA, "", "", false},
+                      JvCase{"laminar", kBcsB, "gradient = \"green_gauss\"", "", false},
+                      JvCase{"rans_sa", kBcsA, "", "", false},
+                      JvCase{"rans_sa", kBcsB, "gradient = \"hybrid\"", "", false},
+                      JvCase{"rans_sa", kBcsPv,
+                             "gradient_stencil = \"face\"\nsa_convection = \"first\"", "", false},
+                      JvCase{"rans_sa", kBcsA, "low_mach_fix = \"rieper\"", "", false},
+                      JvCase{"rans_sa", kBcsB, "", "ft2 = true\nviscosity = \"constant\"", false},
+                      JvCase{"rans_sa", kBcsA, "", "", true}));
+
+TEST(ExactJacobianVectorLimiter, IsNotOfferedWithTheLimiter) {
+  mesh::RectangleSpec spec;
+  spec.nx = 3;
+  spec.ny = 3;
+  mesh::Mesh2D m = mesh::rectangle(spec);
+  const flow::FlowConfig f = make_flow("euler", 0.3, 50.0, 0.0);
+  flow::FiniteVolume fv(m, f, make_numerics("limiter = \"venkatakrishnan\""), make_bcs(kBcsB, f));
+  const Eigen::VectorXd U = smooth_field(fv, 0.05);
+  Eigen::VectorXd JV;
+  EXPECT_FALSE(fv.jacobian_vector(U, U, JV));
+  EXPECT_EQ(JV.size(), 0);
+}
 
 // ---------------------------------------------------------------------------------------------
 TEST(Determinism, OneAndTwoThreadsGiveIdenticalResults) {

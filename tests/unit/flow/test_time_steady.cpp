@@ -704,20 +704,21 @@ namespace {
 
 /// R(u) = atan(u - 1) per cell (no coupling): Newton's method from |u - 1| > 1.39 overshoots
 /// and diverges, with |R| growing each step; a backtracking line search on |R| converges.
-class AtanSystem : public flow::DiscreteSystem {
+/// One cell, one unknown: residual r(u) and derivative dr(u) from the derived class.
+class ScalarSystem : public flow::DiscreteSystem {
  public:
   int n_cells() const override { return 1; }
   int n_var() const override { return 1; }
   void residual(const Eigen::VectorXd& U, Eigen::VectorXd& R) override {
     R.resize(1);
-    R[0] = std::atan(U[0] - 1.0);
+    R[0] = r(U[0]);
   }
   linalg::BlockSparseMatrix pattern() const override {
     return linalg::BlockSparseMatrix::from_edges(1, 1, {});
   }
   void jacobian(const Eigen::VectorXd& U, linalg::BlockSparseMatrix& J) override {
     J.zero();
-    const double d = 1.0 / (1.0 + (U[0] - 1.0) * (U[0] - 1.0));
+    const double d = dr(U[0]);
     J.add_block(0, 0, &d);
   }
   const std::vector<double>& cell_area() const override { return m_area; }
@@ -727,7 +728,14 @@ class AtanSystem : public flow::DiscreteSystem {
   bool admissible(const Eigen::VectorXd& U, int*) const override { return std::isfinite(U[0]); }
 
  private:
+  virtual double r(double u) const = 0;
+  virtual double dr(double u) const = 0;
   std::vector<double> m_area{1.0};
+};
+
+class AtanSystem : public ScalarSystem {
+  double r(double u) const override { return std::atan(u - 1.0); }
+  double dr(double u) const override { return 1.0 / (1.0 + (u - 1.0) * (u - 1.0)); }
 };
 
 }  // namespace
@@ -869,4 +877,47 @@ TEST(TimeSteady, DensityCheckBringsTheDensityRowsToTheForcingTerm) {
   // The remainder gate (on by default in unsteady_defaults) let the check run: a small step.
   for (std::size_t k = 1; k < on.size(); ++k)
     EXPECT_NE(on[k].density_check, flow::DensityCheck::skipped_remainder) << k;
+}
+
+namespace {
+
+/// R(u) = u - p per cell, with p a parameter of the system that a SystemUpdate sets from the
+/// state (p = 0.5 u + 1, like a far field that takes the lift of the current iterate): the
+/// coupled fixed point is u = 2.
+class ParameterSystem : public ScalarSystem {
+ public:
+  double p = 0.0;
+
+ private:
+  double r(double u) const override { return u - p; }
+  double dr(double) const override { return 1.0; }
+};
+
+}  // namespace
+
+TEST(TimeSteady, SystemUpdateReevaluatesTheResidualOfTheAcceptedState) {
+  ParameterSystem s;
+  flow::SteadyOptions o;
+  o.orders = 10;
+  o.residual_floor = 0.0;
+  int updates = 0;
+  const flow::SystemUpdate update = [&](const Eigen::VectorXd& U) {
+    s.p = 0.5 * U[0] + 1.0;
+    ++updates;
+    return true;
+  };
+  Eigen::VectorXd U = Eigen::VectorXd::Constant(1, 1.0);
+  const flow::SteadyResult r = flow::solve_steady(s, U, o, {}, update);
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(U[0], 2.0, 1e-8);
+  EXPECT_EQ(updates, r.iterations);
+  // The reported residual is that of the final state in the final system, not a stale one.
+  Eigen::VectorXd R;
+  s.residual(U, R);
+  EXPECT_NEAR(r.rms[0], std::abs(R[0]), 1e-15);
+  // Without the update the solver converges to the fixed parameter's solution.
+  s.p = 0.0;
+  U = Eigen::VectorXd::Constant(1, 3.0);
+  EXPECT_TRUE(flow::solve_steady(s, U, o).converged);
+  EXPECT_NEAR(U[0], 0.0, 1e-8);
 }
