@@ -24,7 +24,7 @@ build=${BLEEDFOIL_VERIFY_BUILD:-$here/build-verify}
 docs=$here/docs/verification
 export OPENBLAS_NUM_THREADS=1
 
-studies=(mms cylinder)
+studies=(mms cylinder naca0012)
 
 # --- studies ------------------------------------------------------------------------------------
 study_mms() {
@@ -69,6 +69,26 @@ within 5 %."
   run=(bash "$here/tools/cylinder_study.sh" "$out/runs" "$build/bleedfoil")
   report=(/usr/bin/python3 "$here/tools/verify_cylinder.py" "$out/runs/l0-dt0.1"
     "$out/runs/l0-dt0.05" "$out/runs/l1-dt0.1" "$out/runs/l1-dt0.05" --out "$out/section.md")
+}
+
+study_naca0012() {
+  title="TMR NACA 0012, SA: forces against CFL3D"
+  about="Steady RANS-SA (SA-noft2, first-order ν̃ convection like CFL3D), M = 0.15, Re = 6e6,
+T = 540 R, Sutherland, on TMR's 225x65 C-grid (far field at 500 c) and on that grid split once
+(449x129 nodes, 57,344 cells; the new wall nodes projected onto TMR's scaled 0012), point-vortex
+far field, Green-Gauss gradients (\`numerics.gradient = \"hybrid\"\` on this all-quad grid), the
+default \`[steady]\` solver converging 10 orders of the density residual from its peak, one thread
+(\`cases/verification/naca0012_225x65.toml\`, \`tools/naca0012_study.sh\`). References
+(docs/verification-targets.md section 2): CFL3D run with TMR's input on 225x65 (CL 1.0833572,
+CD 0.0144087, the same-grid twin) and TMR's CFL3D on 897x257 (α = 0, 10, 15°). Issue 3 asks
+for CL within 1 % and CD within 3 % at α = 10° and of the twin, CL within 1.5 % and CD within 4 %
+at α = 15°, CD within 3 % at α = 0°."
+  targets=(bleedfoil)
+  inputs=("$build/bleedfoil" "$here/cases/verification/naca0012_225x65.toml"
+    "$here/tools/naca0012_study.sh" "$here/tools/verify_naca0012.py")
+  run=(bash "$here/tools/naca0012_study.sh" "$out/runs" "$build/bleedfoil")
+  report=(/usr/bin/python3 "$here/tools/verify_naca0012.py" "$out/runs" --out "$out/section.md"
+    --figures "$out" --figure-link "verification/naca0012/")
 }
 
 # --- driver -------------------------------------------------------------------------------------
