@@ -76,7 +76,8 @@ study_naca0012() {
   about="Steady RANS-SA (SA-noft2, first-order ν̃ convection like CFL3D), M = 0.15, Re = 6e6,
 T = 540 R, Sutherland, on TMR's 225x65 C-grid (far field at 500 c) and on that grid split once
 (449x129 nodes, 57,344 cells; the new wall nodes projected onto TMR's scaled 0012), point-vortex
-far field, Green-Gauss gradients (\`numerics.gradient = \"hybrid\"\` on this all-quad grid), the
+far field (its lift relaxed by 0.5 per iterate), Rieper's low-Mach fix of the Roe flux, Green-Gauss
+gradients (\`numerics.gradient = \"hybrid\"\` on this all-quad grid), the
 default \`[steady]\` solver converging 10 orders of the density residual from its peak, one thread
 (\`cases/verification/naca0012_225x65.toml\`, \`tools/naca0012_study.sh\`). References
 (docs/verification-targets.md section 2): CFL3D run with TMR's input on 225x65 (CL 1.0833572,

@@ -3,8 +3,8 @@
 
 Usage: verify_naca0012.py RUNS_DIR --out SECTION_MD --figures DIR [--figure-link PREFIX]
 
-RUNS_DIR holds g225-a10 and g449-a{0,10,15} (each with forces.csv, history.csv, surface.csv,
-and <name>.time). The references are those of docs/verification-targets.md section 2:
+RUNS_DIR holds g225-a{0,10,15} and g449-a{0,10,15} (each with forces.csv, history.csv,
+surface.csv, <name>.time and <name>.rc: 0 converged, 3 stopped unconverged). The references are those of docs/verification-targets.md section 2:
 CFL3D run here with TMR's input on 225x65 (the same-grid twin, alpha = 10), and TMR's CFL3D
 values on 897x257 with the data files of ../shared/data/tmr/ for Cp and Cf.
 """
@@ -23,11 +23,13 @@ TMR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shar
 # (run, reference label, reference CL, CL tolerance %, reference CD, CD tolerance %)
 ROWS = [
     ("g225-a10", "CFL3D 225x65 (same grid, run here)", 1.0833572, 1.0, 0.0144087, 3.0),
+    ("g225-a0", "CFL3D 897x257 (TMR; no target on 225x65)", None, None, 0.00819, None),
+    ("g225-a15", "CFL3D 897x257 (TMR; no target on 225x65)", 1.5461, None, 0.02124, None),
     ("g449-a0", "CFL3D 897x257 (TMR)", None, None, 0.00819, 3.0),
     ("g449-a10", "CFL3D 897x257 (TMR)", 1.0909, 1.0, 0.01231, 3.0),
     ("g449-a15", "CFL3D 897x257 (TMR)", 1.5461, 1.5, 0.02124, 4.0),
 ]
-ALPHA = {"g225-a10": 10, "g449-a0": 0, "g449-a10": 10, "g449-a15": 15}
+ALPHA = {"g225-a0": 0, "g225-a10": 10, "g225-a15": 15, "g449-a0": 0, "g449-a10": 10, "g449-a15": 15}
 
 
 def read_zones(path):
@@ -63,6 +65,8 @@ def main():
             print(f"verify_naca0012: {d}: missing results", file=sys.stderr)
             return 1
         secs = open(os.path.join(a.runs, run + ".time")).read().strip()
+        rc_path = os.path.join(a.runs, run + ".rc")
+        converged = not os.path.exists(rc_path) or open(rc_path).read().strip() == "0"
         peak = max(float(r["rms[Rho]"]) for r in hist)
         final = float(hist[-1]["rms[Rho]"])
         steps = int(hist[-1]["Inner_Iter"])
@@ -74,15 +78,21 @@ def main():
         else:
             e = 100.0 * (cl - cl_ref) / cl_ref
             cl_txt, cl_diff = f"{cl_ref:.4f}", f"{e:+.2f} %"
-            verdicts.append((f"{grid} α = {ALPHA[run]}° CL", abs(e) <= cl_tol, cl_tol))
+            if cl_tol is not None:
+                verdicts.append((f"{grid} α = {ALPHA[run]}° CL", abs(e) <= cl_tol, cl_tol))
         e = 100.0 * (cd - cd_ref) / cd_ref
-        verdicts.append((f"{grid} α = {ALPHA[run]}° CD", abs(e) <= cd_tol, cd_tol))
-        lines.append(f"| {grid}, {ALPHA[run]}° | {steps} | {final / peak:.1e} | {secs} | {cl:.5f} | "
+        if cd_tol is not None:
+            verdicts.append((f"{grid} α = {ALPHA[run]}° CD", abs(e) <= cd_tol, cd_tol))
+        verdicts.append((f"{grid} α = {ALPHA[run]}° converged 10 orders", converged, None))
+        lines.append(f"| {grid}, {ALPHA[run]}° | {steps}{'' if converged else ' (cap)'} | {final / peak:.1e} | {secs} | {cl:.5f} | "
                      f"{cl_txt} | {cl_diff} | {cd:.5f} ({cdp:.5f} + {cdv:.5f}) | {cd_ref:.5f} | "
                      f"{e:+.1f} % | {label} |")
     lines.append("")
     for name, ok, tol in verdicts:
-        lines.append(f"- {name}: {'within' if ok else '**outside**'} the issue's {tol:g} %")
+        if tol is None:
+            lines.append(f"- {name}: {'yes' if ok else '**no** (forces of the last iterate)'}")
+        else:
+            lines.append(f"- {name}: {'within' if ok else '**outside**'} the issue's {tol:g} %")
 
     cp = read_zones(os.path.join(TMR, "NACA0012_validation_n0012cp_cfl3d_sa.dat"))
     cf = read_zones(os.path.join(TMR, "NACA0012_validation_n0012cf_cfl3d_sa.dat"))

@@ -418,10 +418,12 @@ std::filesystem::path Section::file(std::string_view key, std::optional<std::str
   std::string s = string(key, def, doc);
   if (s.empty()) return {};
   std::filesystem::path p(s);
-  if (p.is_relative() && present && !pos(key).file.starts_with("--set")) p = m_cfg->base_dir() / p;
+  const bool from_set = present && pos(key).file.starts_with("--set");
+  if (p.is_relative() && present && !from_set) p = m_cfg->base_dir() / p;
   if (must_exist && !std::filesystem::exists(p))
     fail(key, fmt::format("file '{}' does not exist", p.string()),
-         "an existing file (relative to the config file)");
+         from_set ? "an existing file (a --set path is relative to the working directory)"
+                  : "an existing file (relative to the config file)");
   return p;
 }
 

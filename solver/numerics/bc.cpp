@@ -56,10 +56,14 @@ class SymmetryBc : public BoundaryConditionT<SymmetryBc> {
 /// Characteristic far field (physics farfield_state_t), optional point vortex.
 class FarfieldBc : public BoundaryConditionT<FarfieldBc> {
  public:
-  FarfieldBc(const FlowConfig& f, bool vortex) : m_fs(f.freestream) { m_pv.enabled = vortex; }
+  FarfieldBc(const FlowConfig& f, bool vortex, double relaxation)
+      : m_fs(f.freestream), m_relaxation(relaxation) {
+    m_pv.enabled = vortex;
+  }
   std::string type() const override { return "farfield"; }
   BoundaryFlux flux_kind() const override { return BoundaryFlux::riemann; }
-  void set_lift_coefficient(double cl) override { m_pv.cl = cl; }
+  /// The vortex's lift moves towards the measured one by the relaxation factor.
+  void set_lift_coefficient(double cl) override { m_pv.cl += m_relaxation * (cl - m_pv.cl); }
   bool uses_lift_coefficient() const override { return m_pv.enabled; }
 
   template <class S, int NV>
@@ -70,6 +74,7 @@ class FarfieldBc : public BoundaryConditionT<FarfieldBc> {
 
  private:
   Freestream m_fs;
+  double m_relaxation = 1.0;
   PointVortex m_pv;
 };
 
@@ -157,7 +162,12 @@ BcRegistry::BcRegistry() {
     const bool pv = s.boolean("point_vortex", false,
                               "farfield: add the compressible point-vortex velocity of the "
                               "current lift (circulation CL/2 about x = 0.25)");
-    return std::make_unique<FarfieldBc>(f, pv);
+    const double w = s.number(
+        "point_vortex_relaxation", 0.5, core::Range{0.0, 1.0, true, false},
+        "farfield, point_vortex: the vortex's lift moves by this fraction of the difference to "
+        "the lift of each accepted steady iterate (1 = take it whole; see "
+        "docs/verification-steady.md section 3)");
+    return std::make_unique<FarfieldBc>(f, pv, w);
   });
   add("inflow", [](core::Section& s, const FlowConfig& f) {
     const double p0 = s.number("total_pressure_ratio", std::nullopt, core::Range::positive(),

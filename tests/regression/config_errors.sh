@@ -42,6 +42,7 @@ expect interpolate_alone "initial.mesh: needs from_case (the case whose flow is 
 expect interpolate_value "initial.mesh: unknown value \"nearest\"" -- "$bin" check "$2/cases/naca4412-bleed/open.toml" --set initial.mesh=nearest
 expect unmapped_tag "channel_aft" -- "$bin" check "$full" --set bc.channel_aft.type=wal
 expect point_vortex_unsteady "bc.farfield.point_vortex: the point-vortex far field takes the lift of the current steady iterate; unsteady runs do not feed it; allowed: false in unsteady mode" -- "$bin" run "$full" --set bc.farfield.point_vortex=true --out "$tmp/out"
+expect point_vortex_relaxation "bc.farfield.point_vortex_relaxation: value 0 is out of range; allowed: (0, 1]" -- "$bin" run "$2/cases/verification/naca0012_225x65.toml" --set bc.farfield.point_vortex_relaxation=0 --out "$tmp/out"
 sed 's/^\[bc.farfield\]/[bc.far]/' "$full" > "$tmp/badtag.toml"
 expect tag_not_in_mesh "far" -- "$bin" mesh "$tmp/badtag.toml" --out "$tmp/out"
 # The closed loop: a controller needs the plunge and a setpoint; a setpoint needs a controller.

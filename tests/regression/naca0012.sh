@@ -1,11 +1,11 @@
 #!/usr/bin/env bash
 # End to end: the TMR NACA 0012 case on TMR's 225x65 C-grid at alpha = 10 deg
 # (cases/verification/naca0012_225x65.toml, defaults of [steady], one thread) converges
-# 10 orders of the density residual from its peak, and its lift matches the same-grid twin
-# (CFL3D run with TMR's input on 225x65: CL 1.0833572) within the 1 %.
-# Measured (session 16): 40 pseudo-time steps, CL 1.080488 (-0.26 %), CD 0.015447. The drag is
-# 7.2 % above the twin's 0.0144087 (its pressure part 15 % above, docs/verification-steady.md
-# section 3): the test holds it within 8 % as a regression bound, not as the 3 %.
+# 10 orders of the density residual from its peak, and its forces match the same-grid twin
+# (CFL3D run with TMR's input on 225x65: CL 1.0833572, CD 0.0144087) within the 1 % and
+# 3 %. Measured (session 18): 60 pseudo-time steps, CL 1.079351 (-0.37 %), CD 0.014226
+# (-1.27 %). Without Rieper's low-Mach fix CD is +7.2 %; with the point vortex fed the lift
+# whole (bc.farfield.point_vortex_relaxation = 1) the solve cycles at a drop of 4.4e-5.
 set -u
 bin=$1; src=$2
 tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
@@ -25,9 +25,9 @@ steps = int(hist[-1]["Inner_Iter"])
 total = [r for r in csv.DictReader(open(d + "/forces.csv")) if r["tag"] == "total"][0]
 cl, cd = float(total["CL"]), float(total["CD"])
 assert drop <= 1e-10, f"drop from the peak {drop:.2e}"
-assert steps <= 60, f"{steps} pseudo-time steps (40 measured)"
+assert steps <= 75, f"{steps} pseudo-time steps (60 measured)"
 assert abs(cl - 1.0833572) <= 0.01 * 1.0833572, f"CL {cl}"
-assert abs(cd - 0.0144087) <= 0.08 * 0.0144087, f"CD {cd}"
+assert abs(cd - 0.0144087) <= 0.03 * 0.0144087, f"CD {cd}"
 print(f"ok: {steps} steps, drop {drop:.1e}, CL {cl:.6f} ({100 * (cl / 1.0833572 - 1):+.2f} %), "
       f"CD {cd:.6f} ({100 * (cd / 0.0144087 - 1):+.1f} %)")
 PY

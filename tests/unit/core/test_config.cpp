@@ -104,6 +104,22 @@ TEST(Config, OverridesAreValidatedLikeTheFile) {
             std::string::npos);
 }
 
+// A relative path in the file is relative to the config file; one given by --set is relative
+// to the working directory, and the error says which.
+TEST(Config, MissingFileNamesItsBase) {
+  Config c = Config::parse("[mesh]\nfile = \"nope.msh\"\n", "/some/dir/t.toml");
+  auto m = c.root().sub("mesh", "");
+  const std::string in_file = error_of([&] { m.file("file", std::nullopt, true, ""); });
+  EXPECT_NE(in_file.find("relative to the config file"), std::string::npos) << in_file;
+  c.set_override("mesh.file=nope2.msh");
+  auto m2 = c.root().sub("mesh", "");
+  const std::string in_set = error_of([&] { m2.file("file", std::nullopt, true, ""); });
+  EXPECT_NE(in_set.find("file 'nope2.msh' does not exist; allowed: an existing file (a --set "
+                        "path is relative to the working directory)"),
+            std::string::npos)
+      << in_set;
+}
+
 TEST(Config, NumbersArrayChecksEachElement) {
   Config c = Config::parse("v = [1, 2.5, -3]\n", "t.toml");
   auto r = c.root();

@@ -122,6 +122,40 @@ INSTANTIATE_TEST_SUITE_P(Physics, FreestreamPreservation,
                                            FsCase{"rans_sa", mesh::CellPattern::quads, 0.25},
                                            FsCase{"rans_sa", mesh::CellPattern::mixed, 0.2}));
 
+// The point vortex's lift is relaxed: with point_vortex_relaxation w, each fed lift moves the
+// vortex's by w of the difference (0 -> 0.5 -> 0.75 for two feeds of 1 at w = 0.5), so the
+// far field equals that of an unrelaxed vortex (w = 1) fed 0.75 once. The unrelaxed feed
+// (the lift taken whole) gave the NACA 0012 two-cycle of docs/verification-steady.md section 3.
+TEST(PointVortex, LiftFeedIsRelaxed) {
+  const mesh::Mesh2D m = mesh::box(5.0, 8, mesh::CellPattern::mixed, 0.2);
+  const flow::FlowConfig f = make_flow("euler", 0.2, 1e5, 7.0);
+  auto fv_with = [&](const std::string& w) {
+    return flow::FiniteVolume(m, f, make_numerics(),
+                              make_bcs({"type = \"farfield\"\npoint_vortex = true\n" + w}, f));
+  };
+  flow::FiniteVolume half = fv_with("point_vortex_relaxation = 0.5\n");
+  flow::FiniteVolume whole = fv_with("point_vortex_relaxation = 1.0\n");
+  flow::FiniteVolume dflt = fv_with("");
+  const Eigen::VectorXd U = half.freestream_field();
+  Eigen::VectorXd Rh, Rw, Rd, R0;
+  whole.residual(U, R0);  // vortex of zero lift: the freestream
+  half.set_lift_coefficient(1.0);
+  half.set_lift_coefficient(1.0);
+  dflt.set_lift_coefficient(1.0);
+  dflt.set_lift_coefficient(1.0);
+  whole.set_lift_coefficient(0.75);
+  half.residual(U, Rh);
+  whole.residual(U, Rw);
+  dflt.residual(U, Rd);
+  const double scale = (Rw - R0).cwiseAbs().maxCoeff();
+  ASSERT_GT(scale, 1e-3);  // the vortex does move the far-field state (fluxes are O(1))
+  EXPECT_LT((Rh - Rw).cwiseAbs().maxCoeff(), 1e-12 * scale);
+  EXPECT_LT((Rd - Rw).cwiseAbs().maxCoeff(), 1e-12 * scale);  // the default is 0.5
+  whole.set_lift_coefficient(1.0);                            // w = 1 takes the lift whole
+  whole.residual(U, Rw);
+  EXPECT_GT((Rh - Rw).cwiseAbs().maxCoeff(), 0.1 * scale);
+}
+
 // ---------------------------------------------------------------------------------------------
 TEST(Conservation, SumOfResidualsIsBoundaryFlux) {
   mesh::RectangleSpec spec;
