@@ -24,7 +24,7 @@ build=${BLEEDFOIL_VERIFY_BUILD:-$here/build-verify}
 docs=$here/docs/verification
 export OPENBLAS_NUM_THREADS=1
 
-studies=(mms cylinder naca0012)
+studies=(mms cylinder naca0012 naca4412 naca4412_grid)
 
 # --- studies ------------------------------------------------------------------------------------
 study_mms() {
@@ -90,6 +90,42 @@ at α = 15°, CD within 3 % at α = 0°."
   run=(bash "$here/tools/naca0012_study.sh" "$out/runs" "$build/bleedfoil")
   report=(/usr/bin/python3 "$here/tools/verify_naca0012.py" "$out/runs" --out "$out/section.md"
     --figures "$out" --figure-link "verification/naca0012/")
+}
+
+study_naca4412() {
+  title="TMR NACA 4412 trailing-edge separation, SA: forces against CFL3D"
+  about="Steady RANS-SA (SA-noft2, first-order ν̃ convection like CFL3D), M = 0.09, Re = 1.52e6,
+T = 536 R, Sutherland, α = 13.87°, on TMR's 225x65 C-grid and on that grid split once (449x129
+nodes, 57,344 cells; the new wall nodes projected onto the sharp-trailing-edge NACA 4412),
+point-vortex far field (its lift relaxed by 0.5 per iterate), Rieper's low-Mach fix, Green-Gauss
+gradients, the default \`[steady]\` solver converging 10 orders of the density residual from its
+peak, one thread (\`cases/verification/naca4412_225x65.toml\`, \`tools/naca4412_study.sh\`).
+Reference (docs/verification-targets.md section 3): CFL3D on TMR's 897x257 grid; Cp against
+CFL3D and Coles & Wadcock's experiment, upper-surface Cf against CFL3D."
+  targets=(bleedfoil)
+  inputs=("$build/bleedfoil" "$here/cases/verification/naca4412_225x65.toml"
+    "$here/tools/naca4412_study.sh" "$here/tools/steady_study_lib.sh"
+    "$here/tools/verify_naca4412.py" "$here/tools/verify_naca0012.py")
+  run=(bash "$here/tools/naca4412_study.sh" "$out/runs" "$build/bleedfoil")
+  report=(/usr/bin/python3 "$here/tools/verify_naca4412.py" "$out/runs" --out "$out/section.md"
+    --figures "$out" --figure-link "verification/naca4412/")
+}
+
+study_naca4412_grid() {
+  title="NACA 4412 without channel at α = 15°, Re = 1e5, M = 0.2: grid convergence"
+  about="The plant's airfoil without its bleed channel, steady RANS-SA with the numerics of the
+bleed cases (plain Roe, Green-Gauss gradients in the wall layers, second-order ν̃ convection,
+constant viscosity), far field at 100 c with the point vortex, on levels 0, 1 and 2 of our mesher
+(each halves every spacing), one thread (\`cases/verification/naca4412_re1e5.toml\`,
+\`tools/naca4412_grid_study.sh\`). Richardson extrapolation and the grid convergence index by
+Celik et al., J. Fluids Eng. 130(7), 2008 (\`tools/verify_naca4412_grid.py\`). No published
+reference: issue 3 asks for the values and their extrapolation."
+  targets=(bleedfoil)
+  inputs=("$build/bleedfoil" "$here/cases/verification/naca4412_re1e5.toml"
+    "$here/tools/naca4412_grid_study.sh" "$here/tools/steady_study_lib.sh"
+    "$here/tools/verify_naca4412_grid.py")
+  run=(bash "$here/tools/naca4412_grid_study.sh" "$out/runs" "$build/bleedfoil")
+  report=(/usr/bin/python3 "$here/tools/verify_naca4412_grid.py" "$out/runs" --out "$out/section.md")
 }
 
 # --- driver -------------------------------------------------------------------------------------

@@ -44,13 +44,18 @@ def read_zones(path):
     return zones
 
 
-def main():
+def report_arguments():
+    """RUNS --out SECTION_MD --figures DIR [--figure-link PREFIX] (the airfoil reports' usage)."""
     ap = argparse.ArgumentParser()
     ap.add_argument("runs")
     ap.add_argument("--out", required=True)
     ap.add_argument("--figures", required=True)
     ap.add_argument("--figure-link", default="")
-    a = ap.parse_args()
+    return ap.parse_args()
+
+
+def main():
+    a = report_arguments()
 
     lines = ["| grid, alpha | steps | drop from the peak | wall s (1 thread) | CL | ref. CL | diff | "
              "CD (CDp + CDv) | ref. CD | diff | reference |", "|---" * 11 + "|"]

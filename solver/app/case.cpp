@@ -24,7 +24,10 @@ OutputOptions parse_output(core::Section s) {
   o.screen_every = static_cast<int>(
       s.integer("screen_every", 1, core::Range::at_least(1),
                 "Progress line every N iterations or steps when the output is not a terminal"));
-  o.fields = s.boolean("fields", true, "Write flow fields (HDF5 + XDMF) and wall surfaces");
+  o.fields = s.boolean(
+      "fields", true,
+      "Write flow fields (HDF5 + XDMF) and wall surfaces (a steady run writes surface.csv "
+      "either way)");
   o.fields_every =
       static_cast<int>(s.integer("fields_every", 0, core::Range::at_least(0),
                                  "Field output every N steps (0: only the final state)"));

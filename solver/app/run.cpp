@@ -298,6 +298,8 @@ int run_steady(Case& c, const std::filesystem::path& out) {
     std::vector<io::Field> surf;
     ctx.write_surface(U, out / "surface.csv", &surf, &fields.surface_faces());
     fields.write(fv.mesh(), res.iterations, 0.0, ctx.cell_fields(U), surf);
+  } else {
+    ctx.write_surface(U, out / "surface.csv");  // the wall distributions are always written
   }
   std::cout << fmt::format(
       "{} after {} iterations ({} factorizations, {} GMRES iterations, {} residuals): drop {:.3e}\n"

@@ -24,6 +24,10 @@ drop = float(hist[-1]["rms[Rho]"]) / peak
 steps = int(hist[-1]["Inner_Iter"])
 total = [r for r in csv.DictReader(open(d + "/forces.csv")) if r["tag"] == "total"][0]
 cl, cd = float(total["CL"]), float(total["CD"])
+# The wall distributions are written even with output.fields = false.
+wall = [r for r in csv.DictReader(open(d + "/surface.csv")) if r["tag"] == "wall"]
+assert len(wall) > 100, f"{len(wall)} wall faces in surface.csv"
+assert min(float(r["Pressure_Coefficient"]) for r in wall) < -3.0, "no suction peak in surface.csv"
 assert drop <= 1e-10, f"drop from the peak {drop:.2e}"
 assert steps <= 75, f"{steps} pseudo-time steps (60 measured)"
 assert abs(cl - 1.0833572) <= 0.01 * 1.0833572, f"CL {cl}"
