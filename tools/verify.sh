@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Verification studies -> docs/verification.md.
 #   tools/verify.sh [--force] [--list] [STUDY...]      (no STUDY: all registered studies)
+#   tools/verify.sh --index    only reassemble docs/verification.md from the stored sections
 # Each study runs on its own; a study whose stored results are current (same hash of its
 # binary, inputs and command) is skipped. Results live next to the document, in
 # docs/verification/<study>/: stamp (the hash), results, section.md (its part of the document,
@@ -130,13 +131,15 @@ reference: issue 3 asks for the values and their extrapolation."
 
 # --- driver -------------------------------------------------------------------------------------
 force=0
+index_only=0
 selected=()
 for a in "$@"; do
   case $a in
     --force) force=1 ;;
     --list) printf '%s\n' "${studies[@]}"; exit 0 ;;
+    --index) index_only=1 ;;
     -h | --help) sed -n '2,20p' "${BASH_SOURCE[0]}"; exit 0 ;;
-    -*) echo "verify.sh: unknown option '$a' (allowed: --force, --list, --help)" >&2; exit 2 ;;
+    -*) echo "verify.sh: unknown option '$a' (allowed: --force, --list, --index, --help)" >&2; exit 2 ;;
     *)
       if ! declare -F "study_$a" > /dev/null; then
         echo "verify.sh: unknown study '$a'; registered: ${studies[*]}" >&2
@@ -146,8 +149,9 @@ for a in "$@"; do
   esac
 done
 [ ${#selected[@]} -gt 0 ] || selected=("${studies[@]}")
+[ $index_only = 0 ] || selected=()
 
-if [ ! -f "$build/build.ninja" ]; then
+if [ ${#selected[@]} -gt 0 ] && [ ! -f "$build/build.ninja" ]; then
   cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBLEEDFOIL_BENCH=OFF > /dev/null
 fi
 
