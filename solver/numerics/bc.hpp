@@ -77,7 +77,8 @@ class BoundaryCondition {
   virtual void state(const BoundaryFace& f, const State<Dual<1>, 5>& Ui,
                      State<Dual<1>, 5>& Ub) const = 0;
 
-  /// Farfield with point vortex: the lift coefficient that sets the circulation (default 0).
+  /// Farfield with point vortex: feed the measured lift coefficient; the circulation's lift
+  /// (initially 0) moves towards it by the condition's point_vortex_relaxation.
   virtual void set_lift_coefficient(double /*cl*/) {}
   /// True when the state depends on set_lift_coefficient (a point-vortex far field).
   virtual bool uses_lift_coefficient() const { return false; }

@@ -113,7 +113,7 @@ class FiniteVolume final : public DiscreteSystem {
   void set_source(SourceFunction source);
   /// Exact primitive state for all "dirichlet" boundaries.
   void set_exact_state(const ExactState& w);
-  /// Lift coefficient for point-vortex far fields.
+  /// Feed the measured lift coefficient to point-vortex far fields (each relaxes towards it).
   void set_lift_coefficient(double cl);
   /// True when some boundary condition takes the lift coefficient (point-vortex far field).
   bool uses_lift_coefficient() const;
