@@ -1,4 +1,5 @@
-# Shared by the steady verification studies (tools/naca0012_study.sh, tools/naca4412_study.sh);
+# Shared by the steady verification studies (tools/naca0012_study.sh, naca4412_study.sh,
+# naca4412_grid_study.sh);
 # source it, then call
 #   study_run OUT_DIR BLEEDFOIL CASE_FILE NAME [--set key=value ...]
 # One thread, no field output. Writes OUT_DIR/NAME/ (forces.csv, surface.csv, history.csv),

@@ -87,7 +87,8 @@ for CL within 1 % and CD within 3 % at α = 10° and of the twin, CL within 1.5 
 at α = 15°, CD within 3 % at α = 0°."
   targets=(bleedfoil)
   inputs=("$build/bleedfoil" "$here/cases/verification/naca0012_225x65.toml"
-    "$here/tools/naca0012_study.sh" "$here/tools/verify_naca0012.py")
+    "$here/tools/naca0012_study.sh" "$here/tools/steady_study_lib.sh"
+    "$here/tools/verify_naca0012.py")
   run=(bash "$here/tools/naca0012_study.sh" "$out/runs" "$build/bleedfoil")
   report=(/usr/bin/python3 "$here/tools/verify_naca0012.py" "$out/runs" --out "$out/section.md"
     --figures "$out" --figure-link "verification/naca0012/")
