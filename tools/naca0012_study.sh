@@ -6,19 +6,16 @@
 #   TMR's scaled 0012) at alpha = 0, 10 and 15 (against CFL3D on 897x257).
 # Usage: tools/naca0012_study.sh OUT_DIR BLEEDFOIL_BINARY  (outputs: tools/steady_study_lib.sh)
 set -euo pipefail
-out=$1
-bin=$2
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck source=tools/steady_study_lib.sh
 . "$here/tools/steady_study_lib.sh"
+study_begin "$1" "$2"
 case_file=$here/cases/verification/naca0012_225x65.toml
-mkdir -p "$out"
-study_run "$out" "$bin" "$case_file" g225-a10
+study_run "$case_file" g225-a10
 for a in 0 15; do
-  study_run "$out" "$bin" "$case_file" "g225-a$a" --set "flow.alpha_deg=$a" \
-    --set steady.max_iterations=150
+  study_run "$case_file" "g225-a$a" --set "flow.alpha_deg=$a" --set steady.max_iterations=150
 done
 for a in 0 10 15; do
-  study_run "$out" "$bin" "$case_file" "g449-a$a" --set mesh.split=1 \
-    --set mesh.import_body=naca0012_tmr --set "flow.alpha_deg=$a" --set steady.max_iterations=150
+  study_run "$case_file" "g449-a$a" --set mesh.split=1 --set mesh.import_body=naca0012_tmr \
+    --set "flow.alpha_deg=$a" --set steady.max_iterations=150
 done

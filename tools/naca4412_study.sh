@@ -5,13 +5,11 @@
 # 897x257 (CL 1.7210, CD 0.02861).
 # Usage: tools/naca4412_study.sh OUT_DIR BLEEDFOIL_BINARY  (outputs: tools/steady_study_lib.sh)
 set -euo pipefail
-out=$1
-bin=$2
 here=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 # shellcheck source=tools/steady_study_lib.sh
 . "$here/tools/steady_study_lib.sh"
+study_begin "$1" "$2"
 case_file=$here/cases/verification/naca4412_225x65.toml
-mkdir -p "$out"
-study_run "$out" "$bin" "$case_file" g225 --set steady.max_iterations=200
-study_run "$out" "$bin" "$case_file" g449 --set mesh.split=1 --set mesh.import_body=naca \
+study_run "$case_file" g225 --set steady.max_iterations=200
+study_run "$case_file" g449 --set mesh.split=1 --set mesh.import_body=naca \
   --set steady.max_iterations=200

@@ -88,7 +88,7 @@ at α = 15°, CD within 3 % at α = 0°."
   targets=(bleedfoil)
   inputs=("$build/bleedfoil" "$here/cases/verification/naca0012_225x65.toml"
     "$here/tools/naca0012_study.sh" "$here/tools/steady_study_lib.sh"
-    "$here/tools/verify_naca0012.py")
+    "$here/tools/steady_study.py" "$here/tools/verify_naca0012.py")
   run=(bash "$here/tools/naca0012_study.sh" "$out/runs" "$build/bleedfoil")
   report=(/usr/bin/python3 "$here/tools/verify_naca0012.py" "$out/runs" --out "$out/section.md"
     --figures "$out" --figure-link "verification/naca0012/")
@@ -107,7 +107,7 @@ CFL3D and Coles & Wadcock's experiment, upper-surface Cf against CFL3D."
   targets=(bleedfoil)
   inputs=("$build/bleedfoil" "$here/cases/verification/naca4412_225x65.toml"
     "$here/tools/naca4412_study.sh" "$here/tools/steady_study_lib.sh"
-    "$here/tools/verify_naca4412.py" "$here/tools/verify_naca0012.py")
+    "$here/tools/steady_study.py" "$here/tools/verify_naca4412.py")
   run=(bash "$here/tools/naca4412_study.sh" "$out/runs" "$build/bleedfoil")
   report=(/usr/bin/python3 "$here/tools/verify_naca4412.py" "$out/runs" --out "$out/section.md"
     --figures "$out" --figure-link "verification/naca4412/")
@@ -125,7 +125,7 @@ reference: issue 3 asks for the values and their extrapolation."
   targets=(bleedfoil)
   inputs=("$build/bleedfoil" "$here/cases/verification/naca4412_re1e5.toml"
     "$here/tools/naca4412_grid_study.sh" "$here/tools/steady_study_lib.sh"
-    "$here/tools/verify_naca4412_grid.py")
+    "$here/tools/steady_study.py" "$here/tools/verify_naca4412_grid.py")
   run=(bash "$here/tools/naca4412_grid_study.sh" "$out/runs" "$build/bleedfoil")
   report=(/usr/bin/python3 "$here/tools/verify_naca4412_grid.py" "$out/runs" --out "$out/section.md")
 }

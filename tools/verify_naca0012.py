@@ -3,12 +3,12 @@
 
 Usage: verify_naca0012.py RUNS_DIR --out SECTION_MD --figures DIR [--figure-link PREFIX]
 
-RUNS_DIR holds g225-a{0,10,15} and g449-a{0,10,15} (each with forces.csv, history.csv,
-surface.csv, <name>.time and <name>.rc: 0 converged, 3 stopped unconverged). The references are those of docs/verification-targets.md section 2:
+RUNS_DIR holds g225-a{0,10,15} and g449-a{0,10,15}, as tools/steady_study_lib.sh writes them
+(read by steady_study.read_run). The references are those of docs/verification-targets.md
+section 2:
 CFL3D run here with TMR's input on 225x65 (the same-grid twin, alpha = 10), and TMR's CFL3D
 values on 897x257 with the data files of ../shared/data/tmr/ for Cp and Cf.
 """
-import argparse
 import csv
 import os
 import sys
@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-TMR = os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "..", "shared", "data", "tmr")
+from steady_study import TMR, read_run, read_zones, report_arguments  # noqa: E402
 
 # (run, reference label, reference CL, CL tolerance %, reference CD, CD tolerance %)
 ROWS = [
@@ -32,28 +32,6 @@ ROWS = [
 ALPHA = {"g225-a0": 0, "g225-a10": 10, "g225-a15": 15, "g449-a0": 0, "g449-a10": 10, "g449-a15": 15}
 
 
-def read_zones(path):
-    zones, name = {}, None
-    for line in open(path):
-        s = line.strip()
-        if s.lower().startswith("zone"):
-            name = s.split('"')[1]
-            zones[name] = []
-        elif name and s and (s[0].isdigit() or s[0] in "-."):
-            zones[name].append([float(t) for t in s.split()])
-    return zones
-
-
-def report_arguments():
-    """RUNS --out SECTION_MD --figures DIR [--figure-link PREFIX] (the airfoil reports' usage)."""
-    ap = argparse.ArgumentParser()
-    ap.add_argument("runs")
-    ap.add_argument("--out", required=True)
-    ap.add_argument("--figures", required=True)
-    ap.add_argument("--figure-link", default="")
-    return ap.parse_args()
-
-
 def main():
     a = report_arguments()
 
@@ -61,22 +39,12 @@ def main():
              "CD (CDp + CDv) | ref. CD | diff | reference |", "|---" * 11 + "|"]
     verdicts = []
     for run, label, cl_ref, cl_tol, cd_ref, cd_tol in ROWS:
-        d = os.path.join(a.runs, run)
         try:
-            total = [r for r in csv.DictReader(open(os.path.join(d, "forces.csv")))
-                     if r["tag"] == "total"][0]
-            hist = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
-        except OSError:
-            print(f"verify_naca0012: {d}: missing results", file=sys.stderr)
+            r = read_run(a.runs, run)
+        except OSError as err:
+            print(f"verify_naca0012: {run}: missing results ({err})", file=sys.stderr)
             return 1
-        secs = open(os.path.join(a.runs, run + ".time")).read().strip()
-        rc_path = os.path.join(a.runs, run + ".rc")
-        converged = not os.path.exists(rc_path) or open(rc_path).read().strip() == "0"
-        peak = max(float(r["rms[Rho]"]) for r in hist)
-        final = float(hist[-1]["rms[Rho]"])
-        steps = int(hist[-1]["Inner_Iter"])
-        cl, cd = float(total["CL"]), float(total["CD"])
-        cdp, cdv = float(total["CD_Pressure"]), float(total["CD_Friction"])
+        cl, cd = r.cl, r.cd
         grid = "225x65" if run.startswith("g225") else "449x129 (split)"
         if cl_ref is None:
             cl_txt, cl_diff = "—", f"CL {cl:.2e}"
@@ -88,10 +56,10 @@ def main():
         e = 100.0 * (cd - cd_ref) / cd_ref
         if cd_tol is not None:
             verdicts.append((f"{grid} α = {ALPHA[run]}° CD", abs(e) <= cd_tol, cd_tol))
-        verdicts.append((f"{grid} α = {ALPHA[run]}° converged 10 orders", converged, None))
-        lines.append(f"| {grid}, {ALPHA[run]}° | {steps}{'' if converged else ' (cap)'} | {final / peak:.1e} | {secs} | {cl:.5f} | "
-                     f"{cl_txt} | {cl_diff} | {cd:.5f} ({cdp:.5f} + {cdv:.5f}) | {cd_ref:.5f} | "
-                     f"{e:+.1f} % | {label} |")
+        verdicts.append((f"{grid} α = {ALPHA[run]}° converged 10 orders", r.converged, None))
+        lines.append(f"| {grid}, {ALPHA[run]}° | {r.steps}{'' if r.converged else ' (cap)'} | "
+                     f"{r.drop:.1e} | {r.secs} | {cl:.5f} | {cl_txt} | {cl_diff} | "
+                     f"{cd:.5f} ({r.cdp:.5f} + {r.cdv:.5f}) | {cd_ref:.5f} | {e:+.1f} % | {label} |")
     lines.append("")
     for name, ok, tol in verdicts:
         if tol is None:

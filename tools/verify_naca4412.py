@@ -3,8 +3,8 @@
 
 Usage: verify_naca4412.py RUNS_DIR --out SECTION_MD --figures DIR [--figure-link PREFIX]
 
-RUNS_DIR holds g225 and g449 (each with forces.csv, history.csv, surface.csv, <name>.time and
-<name>.rc: 0 converged, 3 stopped unconverged). Reference (docs/verification-targets.md
+RUNS_DIR holds g225 and g449, as tools/steady_study_lib.sh writes them (read by
+steady_study.read_run). Reference (docs/verification-targets.md
 section 3): CFL3D on TMR's 897x257 grid, CL 1.7210, CD 0.02861 (CDp 0.02156, CDv 0.007042);
 FUN3D CL 1.7170, CD 0.02947; Coles & Wadcock's measured Cp. The issue asks for the values to be
 reported against CFL3D's; it sets no tolerance.
@@ -18,7 +18,7 @@ import matplotlib
 matplotlib.use("Agg")
 import matplotlib.pyplot as plt  # noqa: E402
 
-from verify_naca0012 import TMR, read_zones, report_arguments  # noqa: E402
+from steady_study import TMR, read_run, read_zones, report_arguments  # noqa: E402
 
 CL_REF, CD_REF, CDP_REF, CDV_REF = 1.7210, 0.02861, 0.02156, 0.007042
 RUNS = [("g225", "225x65"), ("g449", "449x129 (split)")]
@@ -47,24 +47,15 @@ def main():
     lines = ["| grid | steps | drop from the peak | wall s (1 thread) | CL | vs CFL3D | CD | vs CFL3D | "
              "CDp | CDv |", "|---" * 10 + "|"]
     for run, grid in RUNS:
-        d = os.path.join(a.runs, run)
         try:
-            total = [r for r in csv.DictReader(open(os.path.join(d, "forces.csv")))
-                     if r["tag"] == "total"][0]
-            hist = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
-            secs = open(os.path.join(a.runs, run + ".time")).read().strip()
-            converged = open(os.path.join(a.runs, run + ".rc")).read().strip() == "0"
-        except OSError as e:
-            print(f"verify_naca4412: {d}: missing results ({e})", file=sys.stderr)
+            r = read_run(a.runs, run)
+        except OSError as err:
+            print(f"verify_naca4412: {run}: missing results ({err})", file=sys.stderr)
             return 1
-        peak = max(float(r["rms[Rho]"]) for r in hist)
-        final = float(hist[-1]["rms[Rho]"])
-        steps = int(hist[-1]["Inner_Iter"])
-        cl, cd = float(total["CL"]), float(total["CD"])
-        cdp, cdv = float(total["CD_Pressure"]), float(total["CD_Friction"])
+        cl, cd, cdp, cdv = r.cl, r.cd, r.cdp, r.cdv
         lines.append(
-            f"| {grid} | {steps}{'' if converged else ' (cap, not converged)'} | "
-            f"{final / peak:.1e} | {secs} | {cl:.5f} | {100 * (cl / CL_REF - 1):+.2f} % | "
+            f"| {grid} | {r.steps}{'' if r.converged else ' (cap, not converged)'} | "
+            f"{r.drop:.1e} | {r.secs} | {cl:.5f} | {100 * (cl / CL_REF - 1):+.2f} % | "
             f"{cd:.5f} | {100 * (cd / CD_REF - 1):+.1f} % | {cdp:.5f} "
             f"({100 * (cdp / CDP_REF - 1):+.1f} %) | {cdv:.5f} ({100 * (cdv / CDV_REF - 1):+.1f} %) |")
     lines += ["", f"CFL3D on 897x257: CL {CL_REF}, CD {CD_REF} (CDp {CDP_REF}, CDv {CDV_REF}); "

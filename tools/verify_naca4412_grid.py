@@ -3,19 +3,18 @@
 
 Usage: verify_naca4412_grid.py RUNS_DIR --out SECTION_MD
 
-RUNS_DIR holds l0, l1, l2 (forces.csv, history.csv), l<k>.log (its first lines give the cell
-count), l<k>.time and l<k>.rc. Grid size h = (1/N)^(1/2); the apparent order, the extrapolated
+RUNS_DIR holds l0, l1, l2, as tools/steady_study_lib.sh writes them (read by
+steady_study.read_run; the log's first lines give the cell count). Grid size h = (1/N)^(1/2); the apparent order, the extrapolated
 value and the fine-grid convergence index follow Celik et al., J. Fluids Eng. 130(7), 2008
 (the procedure TMR cites): p from |ln|e32/e21| + q(p)| / ln r21 with
 q(p) = ln((r21^p - s)/(r32^p - s)), s = sign(e32/e21), by fixed-point iteration;
 phi_ext = (r21^p phi1 - phi2)/(r21^p - 1); GCI_fine = 1.25 |(phi1 - phi2)/phi1| / (r21^p - 1).
 """
-import argparse
-import csv
 import math
-import os
 import re
 import sys
+
+from steady_study import read_run, report_arguments
 
 LEVELS = ["l0", "l1", "l2"]
 
@@ -44,38 +43,25 @@ def celik(h, phi):
 
 
 def main():
-    ap = argparse.ArgumentParser()
-    ap.add_argument("runs")
-    ap.add_argument("--out", required=True)
-    a = ap.parse_args()
+    a = report_arguments(figures=False)
     rows, h, cl, cd = [], [], [], []
     for lv in LEVELS:
-        d = os.path.join(a.runs, lv)
         try:
-            total = [r for r in csv.DictReader(open(os.path.join(d, "forces.csv")))
-                     if r["tag"] == "total"][0]
-            hist = list(csv.DictReader(open(os.path.join(d, "history.csv"))))
-            log = open(os.path.join(a.runs, lv + ".log")).read()
-            secs = open(os.path.join(a.runs, lv + ".time")).read().strip()
-            converged = open(os.path.join(a.runs, lv + ".rc")).read().strip() == "0"
-        except OSError as e:
-            print(f"verify_naca4412_grid: {d}: missing results ({e})", file=sys.stderr)
+            r = read_run(a.runs, lv)
+        except OSError as err:
+            print(f"verify_naca4412_grid: {lv}: missing results ({err})", file=sys.stderr)
             return 1
-        m = re.search(r"(\d+) cells", log)
+        m = re.search(r"(\d+) cells", r.log)
         if not m:
             print(f"verify_naca4412_grid: {lv}.log: no cell count", file=sys.stderr)
             return 1
         n = int(m.group(1))
-        peak = max(float(r["rms[Rho]"]) for r in hist)
-        drop = float(hist[-1]["rms[Rho]"]) / peak
-        steps = int(hist[-1]["Inner_Iter"])
-        k = {key: float(total[key]) for key in ("CL", "CD", "CD_Pressure", "CD_Friction", "CMz")}
         h.append(math.sqrt(1.0 / n))
-        cl.append(k["CL"])
-        cd.append(k["CD"])
-        rows.append(f"| {lv[1]} | {n} | {h[-1]:.5f} | {steps}{'' if converged else ' (cap)'} | "
-                    f"{drop:.1e} | {secs} | {k['CL']:.5f} | {k['CD']:.5f} | "
-                    f"{k['CD_Pressure']:.5f} | {k['CD_Friction']:.5f} | {k['CMz']:.5f} |")
+        cl.append(r.cl)
+        cd.append(r.cd)
+        rows.append(f"| {lv[1]} | {n} | {h[-1]:.5f} | {r.steps}{'' if r.converged else ' (cap)'} | "
+                    f"{r.drop:.1e} | {r.secs} | {r.cl:.5f} | {r.cd:.5f} | "
+                    f"{r.cdp:.5f} | {r.cdv:.5f} | {r.cm:.5f} |")
     lines = ["| level | cells | h | steps | drop from the peak | wall s (1 thread) | CL | CD | CDp | "
              "CDv | CMz |", "|---" * 11 + "|"] + rows + [""]
     for name, phi in (("CL", cl), ("CD", cd)):
