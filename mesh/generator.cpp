@@ -26,6 +26,7 @@
 #include "mesh/boundary_layer.hpp"
 #include "mesh/cgal_mesher.hpp"
 #include "mesh/gmsh_io.hpp"
+#include "mesh/renumber.hpp"
 #include "mesh/smooth.hpp"
 #include "mesh/split.hpp"
 #include "mesh/structured.hpp"
@@ -540,7 +541,10 @@ BuiltMesh generate_mesh(const MeshConfig& cfg) {
     for (const auto& [k, v] : map) names += (names.empty() ? "" : ", ") + k;
     throw std::invalid_argument("mesh.body = \"" + cfg.body + "\": unknown; allowed: " + names);
   }
-  return it->second(cfg);
+  BuiltMesh built = it->second(cfg);
+  if (cfg.renumber == "rcm")
+    built.mesh = renumber_cells(built.mesh, reverse_cuthill_mckee(built.mesh));
+  return built;
 }
 
 Mesh2D build_mesh(const MeshConfig& cfg) {

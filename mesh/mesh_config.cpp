@@ -111,6 +111,9 @@ MeshConfig parse_mesh_config(core::Section s) {
   c.import_body = s.choice("import_body", {"none", "naca", "naca0012_tmr", "circle"}, "none",
                            "true body of an imported mesh: new wall nodes of split are projected "
                            "onto it (naca uses naca and trailing_edge)");
+  c.renumber = s.choice("renumber", {"rcm", "none"}, "rcm",
+                        "cell order: rcm = reverse Cuthill-McKee (memory locality, faster on 2 "
+                        "threads), none = the order the mesher or the file gives");
 
   core::Section st = s.sub("structured", "structured verification meshes");
   auto& g = c.structured;

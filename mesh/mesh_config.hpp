@@ -45,6 +45,7 @@ struct MeshConfig {
   std::filesystem::path file;        ///< Gmsh mesh to import (body = file)
   int split = 0;                     ///< refinement splits of an imported mesh
   std::string import_body = "none";  ///< none | naca | naca0012_tmr | circle: projection target
+  std::string renumber = "rcm";      ///< rcm | none: cell order of the built mesh (renumber.hpp)
   StructuredConfig structured;
 };
 
