@@ -20,6 +20,8 @@
 #include <cmath>
 #include <cstdlib>
 #include <memory>
+#include <sstream>
+#include <string>
 #include <utility>
 
 #include "solver/app/case.hpp"
@@ -40,8 +42,13 @@ struct Peer {
 Peer& peer() {
   static const std::unique_ptr<Peer> p = [] {
     const char* other = std::getenv("BLEEDFOIL_BENCH_CASE");
-    auto owner = std::make_unique<Peer>(
-        app::load_case(other ? other : BLEEDFOIL_SOURCE_DIR "/cases/peer/naca4412_small.toml", {}));
+    std::vector<std::string> overrides;
+    if (const char* set = std::getenv("BLEEDFOIL_BENCH_SET")) {
+      std::istringstream words(set);
+      for (std::string w; words >> w;) overrides.push_back(w);
+    }
+    auto owner = std::make_unique<Peer>(app::load_case(
+        other ? other : BLEEDFOIL_SOURCE_DIR "/cases/peer/naca4412_small.toml", overrides));
     Peer& q = *owner;
     q.ctx = std::make_unique<app::RunContext>(q.cs, "/tmp");
     flow::FiniteVolume& fv = *q.ctx->fv;
