@@ -128,12 +128,18 @@ linalg::BlockSparseMatrix newton_matrix() {
   return J;
 }
 
-void BM_Factorize(benchmark::State& state) {
-  const linalg::BlockSparseMatrix A = newton_matrix();
+// UMFPACK analysed as in the solver: on the zero-valued pattern of `A`.
+std::unique_ptr<linalg::LinearSolver> analysed_umfpack(const linalg::BlockSparseMatrix& A) {
   auto solver = linalg::make_linear_solver("umfpack");
   linalg::BlockSparseMatrix pattern = A;
   pattern.zero();
   solver->analyze(pattern);
+  return solver;
+}
+
+void BM_Factorize(benchmark::State& state) {
+  const linalg::BlockSparseMatrix A = newton_matrix();
+  auto solver = analysed_umfpack(A);
   for (auto _ : state) solver->factorize(A);
   state.counters["nnz_A"] = static_cast<double>(A.values().size());
   state.counters["nnz_LU"] = solver->stats().nnz_factors;
@@ -141,10 +147,7 @@ void BM_Factorize(benchmark::State& state) {
 
 void BM_Solve(benchmark::State& state) {
   const linalg::BlockSparseMatrix A = newton_matrix();
-  auto solver = linalg::make_linear_solver("umfpack");
-  linalg::BlockSparseMatrix pattern = A;
-  pattern.zero();
-  solver->analyze(pattern);
+  auto solver = analysed_umfpack(A);
   solver->factorize(A);
   Peer& p = peer();
   Eigen::VectorXd x(p.V.size());
