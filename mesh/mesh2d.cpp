@@ -28,12 +28,6 @@ double cross(const Vec2& a, const Vec2& b) {
   return a.x() * b.y() - a.y() * b.x();
 }
 
-std::uint64_t edge_key(int a, int b) {
-  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
-  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
-  return (static_cast<std::uint64_t>(lo) << 32) | hi;
-}
-
 [[noreturn]] void fail(const std::string& what, int cell = -1, int boundary_edge = -1) {
   throw BuildError("Mesh2D::build: " + what, cell, boundary_edge);
 }
@@ -363,6 +357,12 @@ std::uint64_t Mesh2D::hash() const {
     h.bytes(s.data(), s.size());
   }
   return h.h;
+}
+
+std::uint64_t edge_key(int a, int b) {
+  const auto lo = static_cast<std::uint32_t>(std::min(a, b));
+  const auto hi = static_cast<std::uint32_t>(std::max(a, b));
+  return (static_cast<std::uint64_t>(lo) << 32) | hi;
 }
 
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b) {

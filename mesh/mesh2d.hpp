@@ -114,4 +114,7 @@ class Mesh2D {
 /// Point-to-segment distance.
 double point_segment_distance(const Vec2& p, const Vec2& a, const Vec2& b);
 
+/// A key for the undirected edge between nodes a and b (the same for (a, b) and (b, a)).
+std::uint64_t edge_key(int a, int b);
+
 }  // namespace mesh

@@ -77,12 +77,6 @@ int pseudo_peripheral(const Adjacency& a, int start, std::vector<int>& level) {
   return cell;
 }
 
-std::uint64_t edge_key(int a, int b) {
-  if (a > b) std::swap(a, b);
-  return (static_cast<std::uint64_t>(static_cast<std::uint32_t>(a)) << 32) |
-         static_cast<std::uint32_t>(b);
-}
-
 }  // namespace
 
 std::vector<int> reverse_cuthill_mckee(const Mesh2D& m) {

@@ -529,49 +529,6 @@ TEST(SpectralRadiusAndAdmissible, UniformFlow) {
 // residual on every evaluation. The cost per cell is printed for information only; speed is
 // measured by the benchmarks (tests/bench/bench_physics.cpp), not asserted here (a timed bound
 // failed under the sanitizers on a loaded machine: 29,000 ns/cell against a bound of 20,000).
-// The residual and the preconditioner matrix commute with a renumbering of the cells
-// (mesh/renumber.hpp): the same discrete operator in another order. Faces whose owner and
-// neighbour swap evaluate the flux with the states and normal swapped, which agrees to round-off
-// only, hence 1e-12 of the largest entry.
-TEST(Renumbering, ResidualAndJacobianArePermutedWithTheCells) {
-  mesh::RectangleSpec spec;
-  spec.nx = 24;
-  spec.ny = 18;
-  spec.pattern = mesh::CellPattern::mixed;
-  spec.perturbation = 0.2;
-  mesh::Mesh2D m = mesh::rectangle(spec);
-  std::vector<int> order = mesh::reverse_cuthill_mckee(m);
-  mesh::Mesh2D r = mesh::renumber_cells(m, order);
-  m.compute_wall_distance({"bottom"});
-  r.compute_wall_distance({"bottom"});
-  const flow::FlowConfig f = make_flow("rans_sa", 0.2, 1e5, 4.0);
-  const std::vector<std::string> bc{"type = \"farfield\"", "type = \"outflow\"", "type = \"wall\"",
-                                    "type = \"farfield\""};
-  flow::FiniteVolume a(m, f, make_numerics(), make_bcs(bc, f));
-  flow::FiniteVolume b(r, f, make_numerics(), make_bcs(bc, f));
-  const Eigen::VectorXd Ua = smooth_field(a, 0.05), Ub = smooth_field(b, 0.05);
-  Eigen::VectorXd Ra, Rb;
-  a.residual(Ua, Ra);
-  b.residual(Ub, Rb);
-  linalg::BlockSparseMatrix Ja = a.pattern(), Jb = b.pattern();
-  a.jacobian(Ua, Ja);
-  b.jacobian(Ub, Jb);
-  const int nv = a.n_var();
-  const double rscale = Ra.cwiseAbs().maxCoeff();
-  double jscale = 0.0;
-  for (double v : Ja.values()) jscale = std::max(jscale, std::abs(v));
-  for (int c = 0; c < r.n_cells(); ++c) {
-    const int o = order[c];
-    for (int k = 0; k < nv; ++k) {
-      ASSERT_EQ(Ub[c * nv + k], Ua[o * nv + k]);
-      EXPECT_NEAR(Rb[c * nv + k], Ra[o * nv + k], 1e-12 * rscale) << "cell " << c << " var " << k;
-    }
-    const double* db = Jb.block(Jb.diag_slot(c));
-    const double* da = Ja.block(Ja.diag_slot(o));
-    for (int k = 0; k < nv * nv; ++k) EXPECT_NEAR(db[k], da[k], 1e-12 * jscale);
-  }
-}
-
 TEST(LargeMesh, RansSaResidualAndJacobianAreFiniteAndRepeatable) {
   mesh::RectangleSpec spec;
   spec.nx = 120;
@@ -614,6 +571,49 @@ TEST(LargeMesh, RansSaResidualAndJacobianAreFiniteAndRepeatable) {
   EXPECT_TRUE(R == R_first);
   for (double v : J.values()) ASSERT_TRUE(std::isfinite(v));
   EXPECT_GT(R.norm(), 0.0);
+}
+
+// The residual and the preconditioner matrix commute with a renumbering of the cells
+// (mesh/renumber.hpp): the same discrete operator in another order. Faces whose owner and
+// neighbour swap evaluate the flux with the states and normal swapped, which agrees to round-off
+// only, hence 1e-12 of the largest entry.
+TEST(Renumbering, ResidualAndJacobianArePermutedWithTheCells) {
+  mesh::RectangleSpec spec;
+  spec.nx = 24;
+  spec.ny = 18;
+  spec.pattern = mesh::CellPattern::mixed;
+  spec.perturbation = 0.2;
+  mesh::Mesh2D m = mesh::rectangle(spec);
+  std::vector<int> order = mesh::reverse_cuthill_mckee(m);
+  mesh::Mesh2D r = mesh::renumber_cells(m, order);
+  m.compute_wall_distance({"bottom"});
+  r.compute_wall_distance({"bottom"});
+  const flow::FlowConfig f = make_flow("rans_sa", 0.2, 1e5, 4.0);
+  const std::vector<std::string> bc{"type = \"farfield\"", "type = \"outflow\"", "type = \"wall\"",
+                                    "type = \"farfield\""};
+  flow::FiniteVolume a(m, f, make_numerics(), make_bcs(bc, f));
+  flow::FiniteVolume b(r, f, make_numerics(), make_bcs(bc, f));
+  const Eigen::VectorXd Ua = smooth_field(a, 0.05), Ub = smooth_field(b, 0.05);
+  Eigen::VectorXd Ra, Rb;
+  a.residual(Ua, Ra);
+  b.residual(Ub, Rb);
+  linalg::BlockSparseMatrix Ja = a.pattern(), Jb = b.pattern();
+  a.jacobian(Ua, Ja);
+  b.jacobian(Ub, Jb);
+  const int nv = a.n_var();
+  const double rscale = Ra.cwiseAbs().maxCoeff();
+  double jscale = 0.0;
+  for (double v : Ja.values()) jscale = std::max(jscale, std::abs(v));
+  for (int c = 0; c < r.n_cells(); ++c) {
+    const int o = order[c];
+    for (int k = 0; k < nv; ++k) {
+      ASSERT_EQ(Ub[c * nv + k], Ua[o * nv + k]);
+      EXPECT_NEAR(Rb[c * nv + k], Ra[o * nv + k], 1e-12 * rscale) << "cell " << c << " var " << k;
+    }
+    const double* db = Jb.block(Jb.diag_slot(c));
+    const double* da = Ja.block(Ja.diag_slot(o));
+    for (int k = 0; k < nv * nv; ++k) EXPECT_NEAR(db[k], da[k], 1e-12 * jscale);
+  }
 }
 
 }  // namespace
