@@ -31,6 +31,9 @@ struct FactorStats {
   double nnz_factors = 0;    ///< stored nonzeros of L + U (scalar)
   int n_factorizations = 0;  ///< numeric factorizations since analyze()
   int n_analyses = 0;        ///< symbolic analyses since construction
+  /// Pivots taken off the diagonal in the last numeric factorization (UMFPACK; 0 for the
+  /// others). Each one departs from the fill the symbolic analysis planned for.
+  double offdiag_pivots = 0;
 };
 
 class LinearSolver {
@@ -65,10 +68,18 @@ std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name,
 /// The fill-reducing column ordering is METIS nested dissection by default: on the cell graph
 /// of the 20,756-cell peer mesh one solve takes 29-42 ms against 54-73 ms with UMFPACK's own
 /// AMD/COLAMD choice, and a factorization 1.0 s against 1.3 s (tests/bench/bench_linalg.cpp).
+/// A diagonal entry is taken as the pivot when it is at least kSymmetricPivotTolerance of the
+/// largest entry of its column (UMFPACK's default 1e-3). At the large pseudo-time CFL of a steady
+/// solve the first-order Jacobian's diagonal entries are weak: with 1e-3 the NACA 0012 225x65
+/// solve at alpha = 10 deg ended with about 1,350 off-diagonal pivots per factorization, 21.5 M
+/// factor nonzeros instead of the planned 15.1 M and 1.33 s per factorization instead of
+/// 0.77 s; with 1e-8 none, and the same GMRES counts (docs/verification-steady.md, section 3).
 class UmfpackSolver final : public LinearSolver {
  public:
+  static constexpr double kSymmetricPivotTolerance = 1e-8;
   enum class Ordering { metis, amd };
-  explicit UmfpackSolver(int refinement_steps = 0, Ordering ordering = Ordering::metis);
+  explicit UmfpackSolver(int refinement_steps = 0, Ordering ordering = Ordering::metis,
+                         double symmetric_pivot_tolerance = kSymmetricPivotTolerance);
   ~UmfpackSolver() override;
   UmfpackSolver(const UmfpackSolver&) = delete;
   UmfpackSolver& operator=(const UmfpackSolver&) = delete;

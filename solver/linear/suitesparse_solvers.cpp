@@ -108,7 +108,8 @@ std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name,
 
 // --- UMFPACK ---------------------------------------------------------------------------------
 
-UmfpackSolver::UmfpackSolver(int refinement_steps, Ordering ordering)
+UmfpackSolver::UmfpackSolver(int refinement_steps, Ordering ordering,
+                             double symmetric_pivot_tolerance)
     : m_control(UMFPACK_CONTROL, 0.0), m_info(UMFPACK_INFO, 0.0) {
   umfpack_di_defaults(m_control.data());
   m_control[UMFPACK_PRL] = 0;
@@ -121,6 +122,7 @@ UmfpackSolver::UmfpackSolver(int refinement_steps, Ordering ordering)
   // level-1 bleed mesh that gave 67.2 M factor nonzeros instead of 45.9 M, on the peer mesh
   // 25.6 M instead of 17.4 M (tests/bench/bench_linalg.cpp, docs/performance.md).
   m_control[UMFPACK_STRATEGY] = UMFPACK_STRATEGY_SYMMETRIC;
+  m_control[UMFPACK_SYM_PIVOT_TOLERANCE] = symmetric_pivot_tolerance;
 }
 
 UmfpackSolver::~UmfpackSolver() {
@@ -196,6 +198,7 @@ void UmfpackSolver::factorize(const BlockSparseMatrix& A) {
     fail("UMFPACK umfpack_di_numeric", umfpack_status_name(status));
   }
   m_stats.nnz_factors = m_info[UMFPACK_LNZ] + m_info[UMFPACK_UNZ];
+  m_stats.offdiag_pivots = m_info[UMFPACK_NOFF_DIAG];
   ++m_stats.n_factorizations;
 }
 

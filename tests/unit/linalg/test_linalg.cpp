@@ -4,6 +4,7 @@
 
 #include <Eigen/Dense>
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <string>
 
@@ -239,6 +240,40 @@ TEST(UmfpackSolver, ZeroValuedAnalysisGetsTheSymmetricStrategyAndItsFill) {
   Eigen::VectorXd x(A.n_scalar());
   from_pattern.solve(b.data(), x.data());
   EXPECT_LE((A.to_dense() * x - b).norm() / b.norm(), 1e-12);
+}
+
+// Weak diagonal entries (1e-5 of the off-diagonal ones, as in the first-order Jacobian at a
+// large pseudo-time CFL): with UMFPACK's default symmetric pivot tolerance (1e-3) the
+// factorization pivots off the diagonal and departs from the analysed fill; with the solver's
+// 1e-8 it keeps the diagonal pivots and the fill of the analysis, and still solves.
+TEST(UmfpackSolver, WeakDiagonalsKeepTheAnalysedPivotsAndFill) {
+  auto A = BlockSparseMatrix::from_edges(20 * 20, 5, grid_edges(20, 20));
+  fill_random(A, 11);
+  BlockSparseMatrix pattern = A;
+  pattern.zero();
+  linalg::UmfpackSolver planned;  // diagonally dominant values: the analysis's own fill
+  planned.analyze(pattern);
+  planned.factorize(A);
+  ASSERT_EQ(planned.stats().offdiag_pivots, 0.0);
+  std::mt19937 gen(12);
+  std::uniform_real_distribution<double> u(0.5, 1.0);
+  for (int i = 0; i < A.n_rows(); ++i)
+    for (int p = 0; p < 5; ++p) A.block(A.diag_slot(i))[p * 5 + p] = 1e-5 * u(gen);
+  linalg::UmfpackSolver umf_default(0, linalg::UmfpackSolver::Ordering::metis, 1e-3), ours;
+  umf_default.analyze(pattern);
+  umf_default.factorize(A);
+  ours.analyze(pattern);
+  ours.factorize(A);
+  EXPECT_GT(umf_default.stats().offdiag_pivots, 100.0);
+  EXPECT_GT(umf_default.stats().nnz_factors, planned.stats().nnz_factors);
+  EXPECT_EQ(ours.stats().offdiag_pivots, 0.0);
+  EXPECT_EQ(ours.stats().nnz_factors, planned.stats().nnz_factors);
+  const Eigen::VectorXd b = random_vector(A.n_scalar(), 13);
+  Eigen::VectorXd x(A.n_scalar());
+  ours.solve(b.data(), x.data());
+  const double rel = (A.to_dense() * x - b).norm() / b.norm();
+  std::printf("[info] weak-diagonal solve, diagonal pivots: relative residual %.2e\n", rel);
+  EXPECT_LE(rel, 1e-6);
 }
 
 TEST(KluSolver, RefactorReusesPivots) {
