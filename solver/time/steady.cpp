@@ -18,10 +18,12 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   SteadyOptions d;
   d.cfl_initial = 1e12;
   d.reuse_across_steps = true;
-  // 4 orders: the histories of CL, CD and the sensor stay within 1e-4 of a run converged 10
-  // orders (or to round-off) at the same dt; 3 orders missed it by 2.3x in the sensor
-  // (docs/time-and-ale.md, "Newton stop rule").
-  d.orders = 4.0;
+  // 5 orders: over 40 time units of the level-0 bleed case (open-loop input steps 0 -> 0.25 ->
+  // 0.5 -> 0, and the PCACi closed loop) the histories of CL, CD and the sensor stay within
+  // 2.9e-5 of runs converged to the round-off floor at the same dt; 4 orders missed 1e-4 by 24x
+  // in CL after the channel reopens (2.4e-3), 3 orders by 23x (docs/time-and-ale.md, "Newton
+  // stop rule").
+  d.orders = 5.0;
   d.max_iterations = 30;
   d.gmres_restart = 60;
   d.gmres_max_iterations = 120;
@@ -32,7 +34,12 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   // the impulsive start took 26 Newton / 1242 GMRES / 30 factorizations with fixed 1e-4 against
   // 9 / 285 / 4 with fixed 1e-3 (docs/time-and-ale.md).
   d.gmres_tolerance = 1e-4;
-  d.gmres_tolerance_max = 1e-3;
+  // Loosest 0.1 (1e-3 until session 20): the rule asks for 0.1 target / rms[Rho], which is
+  // above 1e-3 only within two orders of the target. With the 5-order rule the second iterate of
+  // a developed level-1 step ends 4.6-5 orders down, and the third, capped at 1e-3, took 11-17
+  // GMRES iterations to gain the few per cent left; at 0.1 it takes 3-4 (PCACi from t = 40,
+  // 2 threads: median 1.29 -> 0.83 s per step; docs/performance.md, session 20).
+  d.gmres_tolerance_max = 0.1;
   // The time term keeps the diagonal large, so the difference's rounding noise does not stall
   // GMRES here; the exact product took the same iterations and 8 % more time per step on the
   // quick open case (docs/numerics-steady.md, section 1).

@@ -583,10 +583,13 @@ TEST(TimeSteadyConfig, ParsesDefaultsValuesAndRejectsBadInput) {
     EXPECT_EQ(o.schwarz_parts, 4);
     EXPECT_EQ(o.schwarz_overlap, 1);
   }
-  // Defaults: fixed forcing term for steady solves, 1e-4 .. 1e-3 inside time steps.
+  // Defaults: fixed forcing term for steady solves, 1e-4 .. 0.1 inside time steps.
   EXPECT_EQ(flow::SteadyOptions{}.gmres_tolerance_max, 0.0);
   EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().gmres_tolerance, 1e-4);
-  EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().gmres_tolerance_max, 1e-3);
+  EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().gmres_tolerance_max, 0.1);
+  // The time steps' stop rule, chosen by issue 4's 1e-4 history criterion over 40 time units
+  // (docs/time-and-ale.md, "Newton stop rule"; 4 orders missed it).
+  EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().orders, 5.0);
 }
 
 TEST(TimeSteady, ResidualNamesFollowSu2) {
