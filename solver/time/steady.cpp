@@ -20,9 +20,9 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.reuse_across_steps = true;
   // 5 orders: over 40 time units of the level-0 bleed case (open-loop input steps 0 -> 0.25 ->
   // 0.5 -> 0, and the PCACi closed loop) the histories of CL, CD and the sensor stay within
-  // 2.9e-5 of runs converged to the round-off floor at the same dt; 4 orders missed 1e-4 by 24x
-  // in CL after the channel reopens (2.4e-3), 3 orders by 23x (docs/time-and-ale.md, "Newton
-  // stop rule").
+  // 1.8e-5 of runs converged to the round-off floor at the same dt (with the forcing cap below;
+  // 2.9e-5 with the old cap 1e-3); 4 orders missed 1e-4 by 24x in CL after the channel reopens
+  // (2.4e-3), 3 orders by 23x (docs/time-and-ale.md, "Newton stop rule").
   d.orders = 5.0;
   d.max_iterations = 30;
   d.gmres_restart = 60;
