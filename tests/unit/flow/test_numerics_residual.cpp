@@ -530,12 +530,7 @@ TEST(SpectralRadiusAndAdmissible, UniformFlow) {
 // measured by the benchmarks (tests/bench/bench_physics.cpp), not asserted here (a timed bound
 // failed under the sanitizers on a loaded machine: 29,000 ns/cell against a bound of 20,000).
 TEST(LargeMesh, RansSaResidualAndJacobianAreFiniteAndRepeatable) {
-  mesh::RectangleSpec spec;
-  spec.nx = 120;
-  spec.ny = 120;
-  spec.pattern = mesh::CellPattern::mixed;
-  spec.perturbation = 0.2;
-  mesh::Mesh2D m = mesh::rectangle(spec);
+  mesh::Mesh2D m = perturbed_rectangle(120, 120);
   m.compute_wall_distance({"bottom"});
   const flow::FlowConfig f = make_flow("rans_sa", 0.2, 1e5, 4.0);
   flow::FiniteVolume fv(m, f, make_numerics(),
@@ -578,12 +573,7 @@ TEST(LargeMesh, RansSaResidualAndJacobianAreFiniteAndRepeatable) {
 // neighbour swap evaluate the flux with the states and normal swapped, which agrees to round-off
 // only, hence 1e-12 of the largest entry.
 TEST(Renumbering, ResidualAndJacobianArePermutedWithTheCells) {
-  mesh::RectangleSpec spec;
-  spec.nx = 24;
-  spec.ny = 18;
-  spec.pattern = mesh::CellPattern::mixed;
-  spec.perturbation = 0.2;
-  mesh::Mesh2D m = mesh::rectangle(spec);
+  mesh::Mesh2D m = perturbed_rectangle(24, 18);
   std::vector<int> order = mesh::reverse_cuthill_mckee(m);
   mesh::Mesh2D r = mesh::renumber_cells(m, order);
   m.compute_wall_distance({"bottom"});
