@@ -26,6 +26,12 @@ struct ChannelParams {
   double width = 0.01;         ///< channel width w0 (chords)
   double tangent_scale = 1.0;  ///< Hermite end-tangent length / inlet-outlet distance
   double constriction = 0.5;   ///< centreline station s of the constriction (ALE plunge centre)
+  /// Block the channel with a solid plug (the motion-only reference of docs/plant.md): the
+  /// channel grid columns whose centres lie within half a channel width (along the channel) of
+  /// the fraction `plug_station` of the channel length are left out, and the faces that bound
+  /// the gap get the wall tag "channel_plug". The walls keep their shape and motion.
+  bool plug = false;
+  double plug_station = 0.15;  ///< fraction of the channel length from the inlet mouth
 };
 
 /// The channel as built on one airfoil. Everything the ALE module needs is exposed.

@@ -201,8 +201,31 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
   // --- channel cells
   // ------------------------------------------------------------------------------
   if (ch) {
-    std::vector<int> id((I + 1) * (J + 1));
+    // The plug (ChannelParams::plug): columns [p0, p1) are left out, never a mouth column.
+    int p0 = 0, p1 = 0;
+    if (ch->params().plug) {
+      const double half = 0.5 * ch->width() / ch->centreline_length();
+      const double at = ch->params().plug_station;
+      p0 = I;
+      for (int i = 0; i < I; ++i) {
+        const double mid = 0.5 * (xi[i] + xi[i + 1]);
+        if (std::abs(mid - at) <= half || (xi[i] <= at && at < xi[i + 1])) {
+          p0 = std::min(p0, i);
+          p1 = i + 1;
+        }
+      }
+      if (p0 < 1 || p1 > I - 1) {
+        std::ostringstream o;
+        o << "mesh.channel.plug_station = " << at << ": the plug (one channel width long) would "
+          << "reach a channel mouth; allowed: a station whose plug leaves at least one grid "
+          << "column at each end (" << I << " columns at this level)";
+        throw std::invalid_argument(o.str());
+      }
+    }
+    auto plugged = [&](int i) { return i >= p0 && i < p1; };
+    std::vector<int> id((I + 1) * (J + 1), -1);
     for (int i = 0; i <= I; ++i) {
+      if (i > p0 && i < p1) continue;  // nodes inside the plug
       for (int j = 0; j <= J; ++j) {
         id[i * (J + 1) + j] = i == 0   ? in_row[j]
                               : i == I ? out_row[j]
@@ -210,8 +233,16 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
       }
     }
     const int t_fore = as.in.tag_index("channel_fore"), t_aft = as.in.tag_index("channel_aft");
+    if (p1 > p0) {
+      const int t_plug = as.in.tag_index("channel_plug");
+      for (int j = 0; j < J; ++j) {
+        as.in.add_boundary_edge(id[p0 * (J + 1) + j], id[p0 * (J + 1) + j + 1], t_plug);
+        as.in.add_boundary_edge(id[p1 * (J + 1) + j], id[p1 * (J + 1) + j + 1], t_plug);
+      }
+    }
     double sign = 0.0;
     for (int i = 0; i < I; ++i) {
+      if (plugged(i)) continue;
       for (int j = 0; j < J; ++j) {
         const int q[4] = {id[i * (J + 1) + j], id[(i + 1) * (J + 1) + j],
                           id[(i + 1) * (J + 1) + j + 1], id[i * (J + 1) + j + 1]};
@@ -233,7 +264,8 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
       as.in.add_boundary_edge(id[i * (J + 1)], id[(i + 1) * (J + 1)], t_fore);
       as.in.add_boundary_edge(id[i * (J + 1) + J], id[(i + 1) * (J + 1) + J], t_aft);
     }
-    out.stats.channel_cells = I * J;
+    out.stats.channel_cells = (I - (p1 - p0)) * J;
+    out.stats.plug_columns = p1 - p0;
   }
 
   // --- size field of the triangles -------------------------------------------------------------
@@ -339,6 +371,7 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
   if (ch) {
     out.wall_tags.push_back("channel_fore");
     out.wall_tags.push_back("channel_aft");
+    if (ch->params().plug) out.wall_tags.push_back("channel_plug");
   }
   return out;
 }

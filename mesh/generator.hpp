@@ -26,7 +26,8 @@ struct GenerationStats {
   int layers = 0;                           ///< layer cells per column
   double first_height = 0.0, growth = 0.0;  ///< level-scaled layer parameters
   int layer_cells = 0, channel_cells = 0, triangles = 0;
-  int fans = 0;  ///< convex corners with a fan
+  int fans = 0;          ///< convex corners with a fan
+  int plug_columns = 0;  ///< channel grid columns left out for the plug (mesh.channel.plug)
 };
 
 /// A mesh and what the other modules need to know about it.

@@ -101,6 +101,12 @@ MeshConfig parse_mesh_config(core::Section s) {
                                       "Hermite end-tangent length / inlet-outlet distance");
   c.channel.constriction = ch.number("constriction", 0.5, core::Range::open(0.0, 1.0),
                                      "centreline station s of the constriction (ALE plunge)");
+  c.channel.plug = ch.boolean("plug", false,
+                              "close the channel with a solid plug one width long (wall tag "
+                              "channel_plug): the same wall motion without bleed");
+  c.channel.plug_station = ch.number("plug_station", 0.15, core::Range::open(0.0, 1.0),
+                                     "where the plug sits: fraction of the channel length from "
+                                     "the inlet mouth");
   ch.finish();
 
   if (c.body == "file") {

@@ -5,7 +5,9 @@
 # mean CL and CD over t = 20..30 against OpenFOAM 1912's figures from the peer's README.
 #   tools/peer_compare.sh [MESH...] [--threads N] [--out DIR]
 #     MESH: small (default), medium; --threads: OpenMP threads (default 1); DIR: runs/peer
-#   tools/peer_compare.sh --report DIR...   only the figures of existing run directories
+#   tools/peer_compare.sh --report [--settled T] DIR...   only the figures of existing run
+#     directories; the settled part is t > T (default 20; 1 for cases/peer/naca4412_medium.toml,
+#     which starts from the small mesh's settled flow)
 # Needs build/bleedfoil (tools/run.sh or tools/test.sh builds it). A 40-unit run on the small mesh
 # takes ~10 min on this machine with one thread.
 set -euo pipefail
@@ -14,28 +16,36 @@ py=/usr/bin/python3
 report() {
   $py - "$@" <<'PY'
 import csv, statistics, sys
+settled_from = 20.0
+args = sys.argv[1:]
+if args[:1] == ["--settled"]:
+    settled_from = float(args[1])
+    args = args[2:]
 # OpenFOAM 1912 rhoPimpleFoam + SA on this machine (../shared/data/peer/README.md).
 peer = {"small": dict(cells=20756, s_per_step_1=0.449, cl=1.3885, cd=0.0890),
         "medium": dict(cells=81264, s_per_step_1=3.21, s_per_step_2=1.91)}
-for d in sys.argv[1:]:
+for d in args:
     rows = list(csv.DictReader(open(f"{d}/history.csv")))
     t = [float(r["Cur_Time"]) for r in rows]
     wall = [float(r["Time(sec)"]) for r in rows]
     per = [(t[i], wall[i] - wall[i - 1], int(r["Newton_Iterations"]), int(r["Linear_Solver_Iterations"]))
            for i, r in enumerate(rows) if i > 0]
-    settled = [p for p in per if p[0] > 20.0 + 1e-9]
+    settled = [p for p in per if p[0] > settled_from + 1e-9]
     win = [r for r in rows if 20.0 - 1e-9 <= float(r["Cur_Time"]) <= 30.0 + 1e-9]
     mesh = "medium" if "medium" in d else "small"
     print(f"{d}: {len(rows) - 1} steps to t = {t[-1]:.2f}, wall {wall[-1]:.0f} s")
-    if not settled or not win:
-        print("  (did not reach t > 20: no settled figures)")
+    if not settled:
+        print(f"  (did not reach t > {settled_from:g}: no settled figures)")
         continue
     med = statistics.median(p[1] for p in settled)
-    print(f"  per step, t > 20: median {med:.3f} s ({len(settled)} steps), "
+    print(f"  per step, t > {settled_from:g}: median {med:.3f} s ({len(settled)} steps), "
           f"Newton median {statistics.median(p[2] for p in settled):g}, "
           f"GMRES median {statistics.median(p[3] for p in settled):g}")
     print(f"  OpenFOAM 1912 on 1 core: {peer[mesh]['s_per_step_1']} s per step "
           f"(ours / OpenFOAM = {med / peer[mesh]['s_per_step_1']:.2f})")
+    if not win:
+        print("  (does not cover t = 20..30: no mean CL, CD)")
+        continue
     cl = statistics.fmean(float(r["CL"]) for r in win)
     cd = statistics.fmean(float(r["CD"]) for r in win)
     line = f"  mean over t = 20..30 ({len(win)} rows): CL {cl:.4f}, CD {cd:.4f}"

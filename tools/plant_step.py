@@ -1,7 +1,8 @@
 #!/usr/bin/python3
 """Plant characterisation of the bleed-channel actuator from an open-loop step run.
 
-usage: tools/plant_step.py STEP_DIR BASE_DIR [--offset T] [--out PNG]
+usage: tools/plant_step.py STEP_DIR BASE_DIR [--offset T] [--out PNG] [--no-fit]
+                           [--also STEP BASE SHIFT LABEL ...]
 
 STEP_DIR: a run of a `control.type = "schedule"` case (e.g. cases/naca4412-bleed/quick-step.toml);
 BASE_DIR: the same start with the channel left open (quick-hold.toml, or the open run continued),
@@ -69,6 +70,12 @@ def main() -> int:
     ap.add_argument("--offset", type=float, default=0.0)
     ap.add_argument("--out", default=None)
     ap.add_argument("--u-range", type=float, default=0.5, help="u_max - u_min (authority)")
+    ap.add_argument("--also", nargs=4, action="append", default=[],
+                    metavar=("STEP", "BASE", "SHIFT", "LABEL"),
+                    help="overlay dy of another step/base pair in the figure, its times moved by "
+                         "-SHIFT (e.g. the plugged-channel runs, whose steps come 6 units later)")
+    ap.add_argument("--no-fit", action="store_true", help="draw dy without the FOPDT fits")
+    ap.add_argument("--t-max", type=float, default=None, help="figure: time axis up to T")
     a = ap.parse_args()
     s = read(Path(a.step_dir) / "history.csv")
     b = read(Path(a.base_dir) / "history.csv")
@@ -112,12 +119,22 @@ def main() -> int:
         ax[0].plot(t, yb, "--", label="y (channel open)")
         ax[0].set_ylabel("sensor p")
         ax[0].legend()
-        ax[1].plot(t, dy, label="dy")
-        for t0, t1, u0, u1, theta, tau, dy0, Kf in fits:
+        ax[1].plot(t, dy, label="dy, channel open" if a.also else "dy")
+        for st, bs, shift, label in a.also:
+            s2, b2 = read(Path(st) / "history.csv"), read(Path(bs) / "history.csv")
+            n2 = min(len(s2["Cur_Time"]), len(b2["Cur_Time"]))
+            t2 = s2["Cur_Time"][:n2] - float(shift)
+            ax[1].plot(t2, s2["p[sensor]"][:n2] - np.interp(s2["Cur_Time"][:n2], b2["Cur_Time"],
+                                                            b2["p[sensor]"]), label=label)
+        if a.also:
+            ax[1].legend()
+        for t0, t1, u0, u1, theta, tau, dy0, Kf in ([] if a.no_fit else fits):
             tt = np.linspace(t0, t1, 200)
             ax[1].plot(tt, dy0 + Kf * (u1 - u0) * (1 - np.exp(-np.clip(tt - t0 - theta, 0, None) / tau)),
                        "k:", lw=1)
-        ax[1].set_ylabel("dy (FOPDT fits dotted)")
+        ax[1].set_ylabel("dy" if a.no_fit else "dy (FOPDT fits dotted)")
+        if a.t_max is not None:
+            ax[2].set_xlim(t[0], a.t_max)
         ax[2].plot(t, s["u"])
         ax[2].set_ylabel("u")
         ax[2].set_xlabel("t")

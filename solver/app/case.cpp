@@ -82,6 +82,7 @@ std::vector<std::string> mesh_tag_names(const mesh::MeshConfig& cfg) {
       (cfg.body == "naca" || cfg.body == "naca0012_tmr" || cfg.body == "points")) {
     t.push_back("channel_fore");
     t.push_back("channel_aft");
+    if (cfg.channel.plug) t.push_back("channel_plug");
   }
   if (cfg.farfield == "circle") {
     t.push_back("farfield");

@@ -203,11 +203,31 @@ InitialFlow initial_state(const Case& c, const std::filesystem::path& out,
   static thread_local int depth = 0;
   if (!prod.initial.from_case.empty() && depth >= 4)
     refuse("starts a chain of more than 4 initial states (a cycle of from_case?)");
-  for (const char* sec : {"mesh", "flow", "numerics", "bc"})
-    if ((!interpolate || std::string_view(sec) != "mesh") &&
-        io::config_sections_hash(c.config.resolved(), {sec}) !=
-            io::config_sections_hash(prod.config.resolved(), {sec}))
+  for (const char* sec : {"mesh", "flow", "numerics", "bc"}) {
+    const std::string_view name(sec);
+    if (interpolate && name == "mesh") continue;
+    if (interpolate && name == "bc") {
+      // Another mesh may have boundaries the producer's has not (the channel plug): every
+      // [bc.<tag>] table of the producer must be this case's; this case's other tables are for
+      // tags of its own mesh (parse_case checks that), which the producer's mesh lacks.
+      const toml::table* mine = c.config.resolved()["bc"].as_table();
+      const toml::table* theirs = prod.config.resolved()["bc"].as_table();
+      auto text = [](const toml::table* t, std::string_view key) {
+        std::ostringstream o;
+        if (const toml::node* n = t ? t->get(key) : nullptr)
+          n->visit([&](const auto& v) { o << toml::toml_formatter{toml::table{{key, v}}}; });
+        return o.str();
+      };
+      if (theirs)
+        for (const auto& [key, node] : *theirs)
+          if (text(mine, key.str()) != text(theirs, key.str()))
+            refuse(fmt::format("its [bc.{}] table differs from this case's", key.str()));
+      continue;
+    }
+    if (io::config_sections_hash(c.config.resolved(), {sec}) !=
+        io::config_sections_hash(prod.config.resolved(), {sec}))
       refuse(fmt::format("its [{}] section differs from this case's", sec));
+  }
   const std::filesystem::path file =
       in.checkpoint.empty() ? out.parent_path() / prod.info.name / "checkpoint.h5" : in.checkpoint;
   const long n_prod = std::lround(prod.time.t_end / prod.time.dt);
@@ -369,9 +389,13 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
     std::cout << fmt::format("probe {}: ({:.6f}, {:.6f}) in cell {}\n", probes.spec(i).name,
                              probes.position(i).x(), probes.position(i).y(), probes.cell(i));
   }
+  // A plugged channel (mesh.channel.plug) carries no flow and joins the nose piece to the main
+  // body, so there is no bleed flow to measure and no pair of wall pieces: no channel columns.
   std::unique_ptr<flow::ChannelDiagnostics> channel;
-  if (ctx.built.channel)
+  if (ctx.built.channel && !ctx.built.channel->params().plug)
     channel = std::make_unique<flow::ChannelDiagnostics>(fv.mesh(), *ctx.built.channel, c.forces);
+  else if (ctx.built.channel)
+    std::cout << "channel plugged (mesh.channel.plug): no bleed-flow or wall-piece columns\n";
 
   OutputRegistry reg;
   declare_unsteady_outputs(reg, fv.n_var(), ctx.wall_tags, probe_names, channel != nullptr,

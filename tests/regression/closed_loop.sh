@@ -114,3 +114,21 @@ rc=$?
 [ $rc -eq 2 ] || { echo "$out"; fail "another mesh without interpolate: exit $rc, expected 2"; }
 echo "$out" | grep -q 'initial.from_case.*\[mesh\] section differs.*interpolate' || { echo "$out"; fail "message does not name [mesh] and the interpolate option"; }
 echo "ok: another mesh without initial.mesh = \"interpolate\" refused"
+# A plugged channel (mesh.channel.plug) from the open flow, interpolated: the producer's [bc]
+# tables must be this case's, the extra [bc.channel_plug] is allowed (its mesh has that tag and
+# the producer's has not); a changed [bc.channel_fore] is refused naming the table.
+cp "$tmp/loop.toml" "$tmp/plug.toml"
+sed -i -e 's/^name = "channel-loop"/name = "channel-plug"/' \
+  -e 's/^\[mesh.channel\]/[mesh.channel]\nplug = true/' -e 's/^\[bc.farfield\]/[bc.channel_plug]\ntype = "wall"\n[bc.farfield]/' \
+  "$tmp/plug.toml"
+printf '\n[initial]\nfrom_case = "open.toml"\nmesh = "interpolate"\n' >> "$tmp/plug.toml"
+run "$tmp/i5.log" "$tmp/plug.toml" --out "$tmp/runs/plug" --set time.t_end=0.06
+grep -q "channel plugged" "$tmp/i5.log" || { cat "$tmp/i5.log"; fail "the plug was not reported"; }
+grep -q "Bleed_Mdot" "$tmp/runs/plug/history.csv" && fail "a plugged channel wrote bleed-flow columns"
+echo "ok: plugged channel started from the open flow (interpolated)"
+sed -i '/^\[bc.channel_fore\]/{n;s/type = "wall"/type = "symmetry"/}' "$tmp/plug.toml"
+out=$("$bin" run "$tmp/plug.toml" --out "$tmp/runs/plug2" --set time.t_end=0.06 2>&1)
+rc=$?
+[ $rc -eq 2 ] || { echo "$out"; fail "changed [bc.channel_fore]: exit $rc, expected 2"; }
+echo "$out" | grep -q 'initial.from_case.*\[bc.channel_fore\] table differs' || { echo "$out"; fail "message does not name [bc.channel_fore]"; }
+echo "ok: a changed producer boundary table refused"

@@ -1,9 +1,12 @@
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <chrono>
 #include <filesystem>
 #include <fstream>
 
+#include "mesh/generator.hpp"
+#include "mesh/mesh_config.hpp"
 #include "solver/app/case.hpp"
 #include "solver/app/outputs.hpp"
 
@@ -129,6 +132,23 @@ TEST(CaseConfig, StructuredMeshTagsComeWithoutBuildingTheMesh) {
             (std::vector<std::string>{"inflow", "outflow", "symmetry", "farfield", "wall"}));
   fp.body = "box";
   EXPECT_EQ(app::mesh_tag_names(fp), (std::vector<std::string>{"farfield"}));
+}
+
+// The tags a case's [bc] tables are checked against are predicted without building the
+// generated airfoil meshes: the prediction must be the built mesh's tags, the channel plug's
+// wall included (mesh.channel.plug).
+TEST(CaseConfig, PredictedAirfoilTagsAreTheBuiltOnes) {
+  for (const bool plug : {false, true}) {
+    auto cfg = core::Config::parse(
+        std::string("[mesh]\nlevel = 0\n[mesh.channel]\nplug = ") + (plug ? "true" : "false"),
+        "mesh.toml");
+    const mesh::MeshConfig m = mesh::parse_mesh_config(cfg.root().sub("mesh", "mesh"));
+    std::vector<std::string> predicted = app::mesh_tag_names(m);
+    std::vector<std::string> built = mesh::build_mesh(m).tags;
+    std::sort(predicted.begin(), predicted.end());
+    std::sort(built.begin(), built.end());
+    EXPECT_EQ(predicted, built) << "plug = " << plug;
+  }
 }
 
 // Found while reviewing the fuzz_config harness: `control = 1` was read as an absent [control]

@@ -258,6 +258,67 @@ TEST(Generator, ChannelTagsAndGeometry) {
   }
 }
 
+// mesh.channel.plug: the channel grid columns around plug_station are left out and the two grid
+// lines that bound the gap become the wall "channel_plug"; the rest of the mesh is the unplugged
+// one (same cells otherwise, same tags), so the plugged case differs only by the blocked channel.
+TEST(Generator, ChannelPlugBlocksTheChannel) {
+  const auto open = mesh::generate_mesh(config("level = 0"));
+  const auto b = mesh::generate_mesh(config("level = 0\n[mesh.channel]\nplug = true"));
+  EXPECT_EQ(b.wall_tags,
+            (std::vector<std::string>{"wall", "channel_fore", "channel_aft", "channel_plug"}));
+  ASSERT_GE(b.stats.plug_columns, 1);
+  EXPECT_EQ(open.stats.plug_columns, 0);
+  EXPECT_EQ(b.mesh.find_tag("channel_plug") >= 0, true);
+  EXPECT_EQ(open.mesh.find_tag("channel_plug"), -1);
+  const int J = (open.stats.channel_cells - b.stats.channel_cells) / b.stats.plug_columns;
+  ASSERT_GT(J, 0);
+  EXPECT_EQ(open.mesh.n_cells() - b.mesh.n_cells(), b.stats.plug_columns * J);
+  const int tp = b.mesh.find_tag("channel_plug");
+  ASSERT_EQ(b.mesh.faces_end(tp) - b.mesh.faces_begin(tp), 2 * J);
+  // Two grid lines across the channel, each about one width w0 long (the walls are offsets of
+  // the centreline by w0/2; a grid line is straight between them, so it is w0 long up to the
+  // centreline's turning over the line), one on each side of the gap.
+  const auto& ch = *b.channel;
+  const double w0 = ch.width();
+  double length = 0.0;
+  mesh::Vec2 mid = mesh::Vec2::Zero();
+  for (int f = b.mesh.faces_begin(tp); f < b.mesh.faces_end(tp); ++f) {
+    length += b.mesh.face_length[f];
+    mid += b.mesh.face_centroid[f] / (2.0 * J);
+  }
+  EXPECT_NEAR(length, 2.0 * w0, 0.02 * w0);
+  // Where: near the centreline at the fraction plug_station of the wall stations (the grid
+  // columns run from fore_s0 to fore_s1 on the fore wall), within one width.
+  const double s = 0.5 * (ch.fore_s0() + ch.aft_s0()) +
+                   0.15 * (0.5 * (ch.fore_s1() + ch.aft_s1()) - 0.5 * (ch.fore_s0() + ch.aft_s0()));
+  EXPECT_LT((mid - ch.centre(s)).norm(), w0);
+  // The area left out is the plug: w0 times the gap between the two lines.
+  mesh::Vec2 c0 = mesh::Vec2::Zero(), c1 = mesh::Vec2::Zero();
+  for (int k = 0; k < J; ++k) {
+    c0 += b.mesh.face_centroid[b.mesh.faces_begin(tp) + k] / J;
+    c1 += b.mesh.face_centroid[b.mesh.faces_begin(tp) + J + k] / J;
+  }
+  const double gap = (c1 - c0).norm();
+  EXPECT_GT(gap, 0.5 * w0);
+  EXPECT_NEAR(open.mesh.total_area() - b.mesh.total_area(), w0 * gap, 0.05 * w0 * gap);
+  // Every plug face has its cell on the far side of the gap: the gap holds no cell.
+  for (int f = b.mesh.faces_begin(tp); f < b.mesh.faces_end(tp); ++f) {
+    const mesh::Vec2 out = b.mesh.face_centroid[f] + 0.25 * gap * b.mesh.face_normal[f];
+    EXPECT_LT((out - mid).norm(), (b.mesh.face_centroid[f] - mid).norm()) << "face " << f;
+  }
+  // A plug that would reach a mouth is refused, naming the key.
+  for (const char* at : {"0.01", "0.99"}) {
+    try {
+      mesh::generate_mesh(
+          config(std::string("level = 0\n[mesh.channel]\nplug = true\n") + "plug_station = " + at));
+      ADD_FAILURE() << "plug_station " << at << " accepted";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("mesh.channel.plug_station"), std::string::npos)
+          << e.what();
+    }
+  }
+}
+
 TEST(Generator, RectangleFarfieldTags) {
   const auto b = mesh::generate_mesh(config("level = 0\nfarfield = \"rectangle\""));
   for (const char* t : {"inlet", "outlet", "top", "bottom"}) EXPECT_GE(b.mesh.find_tag(t), 0) << t;
