@@ -216,13 +216,13 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
       }
       if (p0 < 1 || p1 > I - 1) {
         std::ostringstream o;
-        o << "mesh.channel.plug_station = " << at << ": the plug (one channel width long) would "
+        o << "mesh.channel.plug_station = " << at
+          << ": the plug (the columns within half a width) would "
           << "reach a channel mouth; allowed: a station whose plug leaves at least one grid "
           << "column at each end (" << I << " columns at this level)";
         throw std::invalid_argument(o.str());
       }
     }
-    auto plugged = [&](int i) { return i >= p0 && i < p1; };
     std::vector<int> id((I + 1) * (J + 1), -1);
     for (int i = 0; i <= I; ++i) {
       if (i > p0 && i < p1) continue;  // nodes inside the plug
@@ -242,7 +242,7 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
     }
     double sign = 0.0;
     for (int i = 0; i < I; ++i) {
-      if (plugged(i)) continue;
+      if (i >= p0 && i < p1) continue;  // columns of the plug
       for (int j = 0; j < J; ++j) {
         const int q[4] = {id[i * (J + 1) + j], id[(i + 1) * (J + 1) + j],
                           id[(i + 1) * (J + 1) + j + 1], id[i * (J + 1) + j + 1]};

@@ -19,18 +19,13 @@ sensor at the start of control), a constant setpoint offset + --change, --sample
 how the loop passes the flow's own oscillation. Run it with `bleedfoil control FILE`.
 """
 import argparse
-import csv
 import sys
 import tomllib
 from pathlib import Path
 
 import numpy as np
 
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    return {k: np.array([float(r[k]) for r in rows]) for k in ("Cur_Time", "u", "p[sensor]")}
+from plant_step import read  # history.csv as float columns
 
 
 def fit(u, y, n):

@@ -16,25 +16,12 @@ every u met on both branches the difference down - up (hysteresis) of dy (of y w
 writes a figure.
 """
 import argparse
-import csv
 import sys
 from pathlib import Path
 
 import numpy as np
 
-
-def read(path):
-    with open(path, newline="") as f:
-        rows = list(csv.DictReader(f))
-    if not rows:
-        raise SystemExit(f"{path}: no rows")
-    out = {}
-    for k in rows[0]:
-        try:
-            out[k] = np.array([float(r[k]) for r in rows])
-        except ValueError:
-            continue
-    return out
+from plant_step import read  # history.csv as float columns
 
 
 def holds(t, u, tol=1e-12):
