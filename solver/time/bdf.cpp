@@ -26,6 +26,11 @@ TimeOptions TimeOptions::parse(core::Section s) {
   o.require_convergence =
       s.boolean("require_convergence", true,
                 "Treat a step whose Newton iteration misses its stop rule as failed");
+  o.predictor = s.choice(
+      "predictor", {"none", "linear"}, std::string("linear"),
+      "Initial guess of Newton in a BDF2 step: none (the last state U^n) or linear (the "
+      "extrapolation from U^(n-1) and U^n, used when its residual is below that of U^n; the stop "
+      "rule is measured from U^n's residual either way)");
   o.newton = SteadyOptions::parse(s.sub("newton", "Newton-Krylov solve of each physical time step"),
                                   SteadyOptions::unsteady_defaults());
   s.finish();
@@ -111,7 +116,16 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
   m_U = m_lv.U;
   bool ok = true;
   try {
-    const SteadyResult r = m_newton.solve(m_U, &m_term, m_monitor);
+    SteadyResult r;
+    if (bdf2 && m_opt.predictor == "linear") {
+      const double w = dt / m_lv.dt_previous;
+      m_guess = m_lv.U + w * (m_lv.U - m_lv.U_previous);
+      r = m_newton.solve_from(m_U, m_guess, &m_term, m_monitor);
+    } else {
+      r = m_newton.solve(m_U, &m_term, m_monitor);
+    }
+    rep.predictor_used += r.predictor_used ? 1 : 0;
+    rep.predictor_ratio = r.predictor_ratio;
     rep.newton_iterations += r.iterations;
     rep.linear_iterations += r.linear_iterations;
     rep.factorizations += r.factorizations;

@@ -43,6 +43,10 @@ struct TimeOptions {
   /// halving then continues below that depth, up to max_halvings more.
   int first_step_halvings = 0;
   bool require_convergence = true;  ///< a step that misses the Newton stop rule is a failure
+  /// Newton's initial guess of a BDF2 step: "none" (U^n) or "linear" (the extrapolation
+  /// U^n + (dt_n / dt_{n-1}) (U^n - U^{n-1}), kept only when its residual is below U^n's). The
+  /// stop rule is measured from U^n's residual either way (NewtonKrylovSolver::solve_from).
+  std::string predictor = "linear";
   SteadyOptions newton = SteadyOptions::unsteady_defaults();  ///< Newton solve of each step
   double t_end = 40.0;                                        ///< end time of the run
   /// Parses [time] (scheme is required: a regime key) and its [time.newton] sub-table.
@@ -76,6 +80,9 @@ struct BdfStepReport {
   int newton_iterations = 0;
   int linear_iterations = 0;
   int factorizations = 0;
+  int predictor_used = 0;  ///< sub-steps that started from the predictor
+  /// Density residual of the predictor over U^n's (last sub-step; 0 without a predictor)
+  double predictor_ratio = 0.0;
   bool converged = true;
   std::vector<double> rms;  ///< final unsteady residual per equation (last sub-step)
 };
@@ -151,7 +158,7 @@ class BdfIntegrator {
   std::vector<mesh::Vec2> m_x_new, m_face_velocity;
   std::vector<double> m_swept, m_grid_flux, m_area_now;
   TimeTerm m_term;
-  Eigen::VectorXd m_U;
+  Eigen::VectorXd m_U, m_guess;
 };
 
 }  // namespace flow

@@ -469,6 +469,20 @@ void NewtonKrylovSolver::restore_factorization(const RefactorHistory& history,
 
 SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
                                        const SteadyMonitor& monitor) {
+  return solve_impl(U, nullptr, time, monitor);
+}
+
+SteadyResult NewtonKrylovSolver::solve_from(Eigen::VectorXd& U, const Eigen::VectorXd& start,
+                                            const TimeTerm* time, const SteadyMonitor& monitor) {
+  if (start.size() != U.size())
+    throw std::invalid_argument("NewtonKrylovSolver::solve_from: the start state has " +
+                                std::to_string(start.size()) + " entries, U has " +
+                                std::to_string(U.size()));
+  return solve_impl(U, &start, time, monitor);
+}
+
+SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::VectorXd* start,
+                                            const TimeTerm* time, const SteadyMonitor& monitor) {
   const auto t0 = std::chrono::steady_clock::now();
   const auto elapsed = [&] {
     return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -512,6 +526,31 @@ SteadyResult NewtonKrylovSolver::solve(Eigen::VectorXd& U, const TimeTerm* time,
   rms_per_equation(F, rms);
   const double norm0 = rms[0];
   double norm = norm0;
+  if (start) {
+    // The predictor: kept when admissible, finite and below U's density residual. The
+    // reference of the stop rule stays norm0 (U's), so the absolute target is unchanged.
+    m_trial = *start;
+    std::string w;
+    bool evaluated = false;
+    if (all_finite(m_trial) && m_sys.admissible(m_trial, &bad_cell) &&
+        (evaluated = true, evaluate(m_trial, time, m_ftrial, m_rp, &w))) {
+      std::vector<double> rms_p;
+      rms_per_equation(m_ftrial, rms_p);
+      res.predictor_ratio = norm0 > 0.0 ? rms_p[0] / norm0 : 0.0;
+      if (rms_p[0] < norm0) {
+        res.predictor_used = true;
+        U = m_trial;
+        std::swap(F, m_ftrial);
+        std::swap(m_r, m_rp);
+        rms = rms_p;
+        norm = rms[0];
+      }
+    }
+    // The system keeps per-evaluation state: evaluate U again when the predictor was refused
+    // after its evaluation.
+    if (!res.predictor_used && evaluated && !evaluate(U, time, F, m_r, &where))
+      throw SteadySolverError("steady solver: the initial residual is not finite (" + where + ")");
+  }
   double norm_max = norm0;
   const bool ref_first = m_opt.residual_reference == "first";
   const double factor = std::pow(10.0, -m_opt.orders);

@@ -296,6 +296,8 @@ struct SteadyResult {
   double relative_drop = 1.0;           ///< final ||F_rho|| / ||F_rho||_ref (residual_reference)
   double drop_from_first = 1.0;         ///< final ||F_rho|| / ||F_rho,0||
   double drop_from_max = 1.0;           ///< final ||F_rho|| / max_k ||F_rho,k||
+  bool predictor_used = false;          ///< solve_from started from its `start` state
+  double predictor_ratio = 0.0;         ///< ||F_rho(start)|| / ||F_rho(U)|| (solve_from only)
   std::vector<double> rms;              ///< final rms per equation
   std::vector<SteadyIterate> history;   ///< every monitor record
 };
@@ -313,6 +315,13 @@ class NewtonKrylovSolver {
   /// Throws SteadySolverError after repeated failures, std::invalid_argument on wrong sizes.
   SteadyResult solve(Eigen::VectorXd& U, const TimeTerm* time = nullptr,
                      const SteadyMonitor& monitor = {});
+  /// The same from the initial guess `start` (a predictor), with U the state the stop rule is
+  /// measured from: the reference ||F_rho,0|| is that of U, so a good guess does not tighten
+  /// the absolute target. Newton starts from `start` when it is admissible and its density
+  /// residual is below U's, otherwise from U (SteadyResult::predictor_used says which). On
+  /// return U holds the solution, as in solve(U, ...).
+  SteadyResult solve_from(Eigen::VectorXd& U, const Eigen::VectorXd& start, const TimeTerm* time,
+                          const SteadyMonitor& monitor = {});
 
   /// See SystemUpdate (empty: none).
   void set_system_update(SystemUpdate update) { m_update = std::move(update); }
@@ -339,6 +348,9 @@ class NewtonKrylovSolver {
   bool evaluate(const Eigen::VectorXd& U, const TimeTerm* time, Eigen::VectorXd& F,
                 Eigen::VectorXd& R, std::string* where);
   void rms_per_equation(const Eigen::VectorXd& F, std::vector<double>& rms) const;
+  /// solve() and solve_from(): `start` null for solve().
+  SteadyResult solve_impl(Eigen::VectorXd& U, const Eigen::VectorXd* start, const TimeTerm* time,
+                          const SteadyMonitor& monitor);
   /// Builds the pattern and its symbolic analysis on first use.
   void ensure_analyzed();
 

@@ -1,0 +1,180 @@
+// Newton's initial guess in a BDF2 step (TimeOptions::predictor, NewtonKrylovSolver::solve_from):
+// the linear extrapolation from U^(n-1), U^n starts Newton closer to U^(n+1), so a step needs
+// fewer iterates to reach the same absolute target (the stop rule is measured from U^n's
+// residual, not the guess's); a guess that is not admissible is refused and the solve is the
+// plain one bit for bit; a restarted run with the predictor repeats the uninterrupted one.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstring>
+#include <string>
+
+#include "ale/motion.hpp"
+#include "mesh/structured.hpp"
+#include "solver/time/bdf.hpp"
+#include "tests/unit/flow/flow_case.hpp"
+
+namespace {
+
+constexpr double kDt = 0.01;
+
+struct Setup {
+  mesh::Mesh2D mesh;
+  std::unique_ptr<flow::FiniteVolume> fv;
+  std::vector<mesh::Vec2> x0;
+};
+
+std::unique_ptr<Setup> make() {
+  auto s = std::make_unique<Setup>();
+  s->mesh = mesh::box(1.0, 10, mesh::CellPattern::mixed, 0.2);
+  s->fv = flow::ftest::make_laminar_box_case(s->mesh);
+  s->x0 = s->mesh.nodes;
+  return s;
+}
+
+flow::TimeOptions options(const std::string& predictor) {
+  flow::TimeOptions o;
+  o.scheme = "bdf2";
+  o.dt = kDt;
+  o.newton = flow::SteadyOptions::unsteady_defaults();
+  o.predictor = predictor;
+  return o;
+}
+
+const ale::AnalyticWave wave{0.03, 1.0, 2.0 * M_PI, mesh::Vec2(1.0, 0.7)};
+
+flow::MotionFunction motion(const Setup& s) {
+  return [&s](double t, std::vector<mesh::Vec2>& x) { wave.positions(t, s.x0, x); };
+}
+
+bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
+  return a.size() == b.size() &&
+         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
+}
+
+struct Trace {
+  int newton = 0, used = 0;
+  std::vector<Eigen::VectorXd> states;
+  std::vector<double> ratio;  // predictor residual / U^n's, per step
+};
+
+Trace run(const std::string& predictor, int steps) {
+  auto s = make();
+  flow::BdfIntegrator integ(*s->fv, s->mesh, options(predictor), {});
+  integ.initialize(0.0, flow::ftest::bumped_freestream(*s->fv, s->mesh, 0.05));
+  Trace r;
+  for (int n = 0; n < steps; ++n) {
+    const flow::BdfStepReport rep = integ.step(kDt, motion(*s));
+    r.newton += rep.newton_iterations;
+    r.used += rep.predictor_used;
+    r.states.push_back(integ.state());
+    r.ratio.push_back(rep.predictor_ratio);
+  }
+  return r;
+}
+
+}  // namespace
+
+TEST(BdfPredictor, BetterGuessFewerIteratesSameTarget) {
+  // The bump sends acoustic waves through the box for the first steps; after them the
+  // solution varies smoothly in time and the extrapolation's error, O(dt^2), is well below
+  // U^n's, O(dt).
+  const int steps = 16, settled = 9;
+  const Trace plain = run("none", steps);
+  const Trace lin = run("linear", steps);
+  EXPECT_EQ(plain.used, 0);
+  for (int n = settled; n < steps; ++n) {
+    // Measured: 0.17 to 0.35 of U^n's density residual.
+    EXPECT_GT(lin.ratio[n], 0.0) << "step " << n + 1;
+    EXPECT_LT(lin.ratio[n], 0.5) << "step " << n + 1;
+  }
+  EXPECT_GE(lin.used, steps - settled);
+  // Measured: 15 iterates against 16 (on the bleed airfoil, where the flow varies slowly on the
+  // scale of dt, 1.12 against 2.95 per step: docs/time-and-ale.md).
+  EXPECT_LE(lin.newton, plain.newton);
+  // Both meet the same absolute target (5 orders below U^n's residual), so they agree to the
+  // Newton tolerance: 1e-6 relative is still 5x below a 4-order stop.
+  for (int n = 0; n < steps; ++n) {
+    const double scale = plain.states[n].lpNorm<Eigen::Infinity>();
+    EXPECT_LT((lin.states[n] - plain.states[n]).lpNorm<Eigen::Infinity>(), 1e-6 * scale)
+        << "step " << n + 1;
+  }
+  // The first step (BDF1, no U^(n-1)) is the plain one bit for bit.
+  EXPECT_TRUE(same_bits(lin.states[0], plain.states[0]));
+}
+
+TEST(BdfPredictor, AnInadmissibleGuessIsRefusedAndChangesNothing) {
+  auto a = make();
+  auto b = make();
+  const Eigen::VectorXd U0 = flow::ftest::bumped_freestream(*a->fv, a->mesh, 0.05);
+  flow::NewtonKrylovSolver sa(*a->fv, flow::SteadyOptions::unsteady_defaults());
+  flow::NewtonKrylovSolver sb(*b->fv, flow::SteadyOptions::unsteady_defaults());
+  flow::TimeTerm term;
+  const int n = a->fv->n_unknowns();
+  term.diag = Eigen::VectorXd::Constant(n, 20.0);
+  term.rhs = -20.0 * a->fv->freestream_field();
+  term.scale = 20.0;
+  Eigen::VectorXd Ua = U0, Ub = U0;
+  const flow::SteadyResult ra = sa.solve(Ua, &term);
+  Eigen::VectorXd bad = U0;
+  bad[0] = -1.0;  // negative density in cell 0
+  const flow::SteadyResult rb = sb.solve_from(Ub, bad, &term);
+  EXPECT_FALSE(rb.predictor_used);
+  EXPECT_EQ(ra.iterations, rb.iterations);
+  EXPECT_TRUE(same_bits(Ua, Ub));
+  // A start of the wrong size is an error, not a silent fallback.
+  Eigen::VectorXd Uc = U0;
+  EXPECT_THROW(sb.solve_from(Uc, Eigen::VectorXd::Zero(3), &term), std::invalid_argument);
+}
+
+TEST(BdfPredictor, GuessCloserThanTheStartIsUsedAndTheTargetStaysTheStarts) {
+  // solve_from with the solution itself as the guess: taken, and it already meets the rule
+  // measured from U's residual, so no iterate is needed.
+  auto a = make();
+  flow::NewtonKrylovSolver s(*a->fv, flow::SteadyOptions::unsteady_defaults());
+  flow::TimeTerm term;
+  const int n = a->fv->n_unknowns();
+  term.diag = Eigen::VectorXd::Constant(n, 20.0);
+  term.rhs = -20.0 * a->fv->freestream_field();
+  term.scale = 20.0;
+  const Eigen::VectorXd U0 = flow::ftest::bumped_freestream(*a->fv, a->mesh, 0.05);
+  Eigen::VectorXd U = U0;
+  flow::SteadyOptions tight = flow::SteadyOptions::unsteady_defaults();
+  tight.orders = 8.0;
+  flow::NewtonKrylovSolver st(*a->fv, tight);
+  const flow::SteadyResult ref = st.solve(U, &term);
+  ASSERT_TRUE(ref.converged);
+  Eigen::VectorXd V = U0;
+  const flow::SteadyResult r = s.solve_from(V, U, &term);
+  EXPECT_TRUE(r.predictor_used);
+  EXPECT_LT(r.predictor_ratio, 1e-5);
+  EXPECT_EQ(r.iterations, 0);
+  EXPECT_TRUE(r.converged);
+  EXPECT_TRUE(same_bits(V, U));
+}
+
+TEST(BdfPredictor, RestartWithThePredictorIsBitwiseIdentical) {
+  const int n_first = 10, n_more = 3;
+  auto a = make();
+  flow::BdfIntegrator full(*a->fv, a->mesh, options("linear"), {});
+  full.initialize(0.0, flow::ftest::bumped_freestream(*a->fv, a->mesh, 0.05));
+  for (int n = 0; n < n_first; ++n) full.step(kDt, motion(*a));
+  const flow::BdfLevels levels = full.levels();
+  const flow::RefactorHistory hist = full.refactor_history();
+  const std::vector<double> matrix = full.factorized_matrix();
+  std::vector<Eigen::VectorXd> expected;
+  for (int n = 0; n < n_more; ++n) {
+    const flow::BdfStepReport r = full.step(kDt, motion(*a));
+    EXPECT_EQ(r.predictor_used, 1);
+    expected.push_back(full.state());
+  }
+  auto b = make();
+  flow::BdfIntegrator cont(*b->fv, b->mesh, options("linear"), {});
+  cont.initialize(0.0, b->fv->freestream_field());
+  cont.restore(levels);
+  cont.restore_factorization(hist, matrix);
+  for (int n = 0; n < n_more; ++n) {
+    cont.step(kDt, motion(*b));
+    EXPECT_TRUE(same_bits(cont.state(), expected[n])) << "step " << n_first + n + 1;
+  }
+}
