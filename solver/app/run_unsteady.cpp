@@ -523,17 +523,18 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
         out / "newton.csv",
         "step,t,iteration,cfl,rms_rho,drop,gmres,refactored,relaxation,failed_attempts,wall_time,"
         "forcing,linear_density_ratio,gmres_first,linear_density_ratio_first,density_check,"
-        "remainder_ratio",
+        "remainder_ratio,predictor_ratio,predictor_abandoned",
         "t", restart_time);
     integ.set_newton_monitor([&](const flow::SteadyIterate& it) {
       newton_csv->write_line(fmt::format(
           "{},{:.17g},{},{:.6g},{:.6e},{:.6e},{},{},{:.6g},{},{:.3f},"
-          "{:.3e},{:.3e},{},{:.3e},{},{:.3e}",
+          "{:.3e},{:.3e},{},{:.3e},{},{:.3e},{:.3e},{}",
           integ.step_index() + 1, integ.time() + c.time.dt, it.iteration, it.cfl, it.rms[0],
           it.relative_drop, it.linear_iterations, it.refactored ? 1 : 0, it.relaxation,
           it.failed_attempts, it.wall_time, it.forcing, it.linear_density_ratio,
           it.linear_iterations_first, it.linear_density_ratio_first,
-          static_cast<int>(it.density_check), it.density_remainder_ratio));
+          static_cast<int>(it.density_check), it.density_remainder_ratio, it.predictor_ratio,
+          it.predictor_abandoned ? 1 : 0));
     });
   }
   // A restarted run writes its fields as a series of its own (flow_rNNNNNN.xmf), so the series

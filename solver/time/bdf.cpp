@@ -27,7 +27,7 @@ TimeOptions TimeOptions::parse(core::Section s) {
       s.boolean("require_convergence", true,
                 "Treat a step whose Newton iteration misses its stop rule as failed");
   o.predictor = s.choice(
-      "predictor", {"none", "linear"}, std::string("linear"),
+      "predictor", {"none", "linear"}, std::string("none"),
       "Initial guess of Newton in a BDF2 step: none (the last state U^n) or linear (the "
       "extrapolation from U^(n-1) and U^n, used when its residual is below that of U^n; the stop "
       "rule is measured from U^n's residual either way)");
@@ -125,6 +125,7 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
       r = m_newton.solve(m_U, &m_term, m_monitor);
     }
     rep.predictor_used += r.predictor_used ? 1 : 0;
+    rep.predictor_abandoned += r.predictor_abandoned ? 1 : 0;
     rep.predictor_ratio = r.predictor_ratio;
     rep.newton_iterations += r.iterations;
     rep.linear_iterations += r.linear_iterations;

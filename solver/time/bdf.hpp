@@ -46,7 +46,7 @@ struct TimeOptions {
   /// Newton's initial guess of a BDF2 step: "none" (U^n) or "linear" (the extrapolation
   /// U^n + (dt_n / dt_{n-1}) (U^n - U^{n-1}), kept only when its residual is below U^n's). The
   /// stop rule is measured from U^n's residual either way (NewtonKrylovSolver::solve_from).
-  std::string predictor = "linear";
+  std::string predictor = "none";
   SteadyOptions newton = SteadyOptions::unsteady_defaults();  ///< Newton solve of each step
   double t_end = 40.0;                                        ///< end time of the run
   /// Parses [time] (scheme is required: a regime key) and its [time.newton] sub-table.
@@ -80,7 +80,8 @@ struct BdfStepReport {
   int newton_iterations = 0;
   int linear_iterations = 0;
   int factorizations = 0;
-  int predictor_used = 0;  ///< sub-steps that started from the predictor
+  int predictor_used = 0;       ///< sub-steps that started from the predictor
+  int predictor_abandoned = 0;  ///< ... and went back to U^n after a relaxed or failed iterate
   /// Density residual of the predictor over U^n's (last sub-step; 0 without a predictor)
   double predictor_ratio = 0.0;
   bool converged = true;

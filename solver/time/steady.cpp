@@ -539,6 +539,7 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
       res.predictor_ratio = norm0 > 0.0 ? rms_p[0] / norm0 : 0.0;
       if (rms_p[0] < norm0) {
         res.predictor_used = true;
+        m_base = U;
         U = m_trial;
         std::swap(F, m_ftrial);
         std::swap(m_r, m_rp);
@@ -562,6 +563,7 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
   rec.cfl = ser_cfl(norm_max, norm, 1.0, m_opt);
   rec.rms = rms;
   rec.wall_time = elapsed();
+  rec.predictor_ratio = res.predictor_ratio;
   res.history.push_back(rec);
   if (monitor) monitor(rec);
 
@@ -783,6 +785,38 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
           failure = os.str();
         }
       }
+    }
+
+    if (res.predictor_used && !res.predictor_abandoned && (!failure.empty() || alpha < 1.0)) {
+      // The predictor lies outside Newton's basin (an input that changes its ramp, e.g. a
+      // channel that stops closing, bends the trajectory the extrapolation follows): go back
+      // to U once, at the cost of this iterate, instead of stagnating into a failed step.
+      res.predictor_abandoned = true;
+      ++res.iterations;
+      std::swap(U, m_base);
+      if (!evaluate(U, time, F, m_r, &where))
+        throw SteadySolverError("steady solver: the residual of the start state is not finite (" +
+                                where + ")");
+      rms_per_equation(F, rms);
+      norm = rms[0];
+      penalty = 1.0;
+      consecutive_failures = 0;
+      rec = SteadyIterate{};
+      rec.iteration = res.iterations;
+      rec.cfl = cfl;
+      rec.rms = rms;
+      rec.relative_drop = ratio(norm, reference());
+      rec.drop_from_first = ratio(norm, norm0);
+      rec.drop_from_max = ratio(norm, norm_max);
+      rec.linear_iterations = lin_its;
+      rec.forcing = step_forcing;
+      rec.refactored = refactored;
+      rec.relaxation = alpha;
+      rec.predictor_abandoned = true;
+      rec.wall_time = elapsed();
+      res.history.push_back(rec);
+      if (monitor) monitor(rec);
+      continue;
     }
 
     if (!failure.empty()) {

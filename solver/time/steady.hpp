@@ -275,6 +275,11 @@ struct SteadyIterate {
   double relaxation = 1.0;                  ///< under-relaxation alpha of the accepted update
   int failed_attempts = 0;                  ///< rejected attempts before this step was accepted
   double wall_time = 0.0;                   ///< seconds since solve() started
+  /// Iteration 0 of solve_from: the predictor's density residual over U's (0: none tried).
+  double predictor_ratio = 0.0;
+  /// This iterate, started from the predictor, needed under-relaxation or failed: it was not
+  /// accepted and Newton went on from U (NewtonKrylovSolver::solve_from).
+  bool predictor_abandoned = false;
 };
 
 /// Called after every accepted step (and once for the initial state).
@@ -297,6 +302,7 @@ struct SteadyResult {
   double drop_from_first = 1.0;         ///< final ||F_rho|| / ||F_rho,0||
   double drop_from_max = 1.0;           ///< final ||F_rho|| / max_k ||F_rho,k||
   bool predictor_used = false;          ///< solve_from started from its `start` state
+  bool predictor_abandoned = false;     ///< ... and went back to U (SteadyIterate)
   double predictor_ratio = 0.0;         ///< ||F_rho(start)|| / ||F_rho(U)|| (solve_from only)
   std::vector<double> rms;              ///< final rms per equation
   std::vector<SteadyIterate> history;   ///< every monitor record
@@ -318,8 +324,11 @@ class NewtonKrylovSolver {
   /// The same from the initial guess `start` (a predictor), with U the state the stop rule is
   /// measured from: the reference ||F_rho,0|| is that of U, so a good guess does not tighten
   /// the absolute target. Newton starts from `start` when it is admissible and its density
-  /// residual is below U's, otherwise from U (SteadyResult::predictor_used says which). On
-  /// return U holds the solution, as in solve(U, ...).
+  /// residual is below U's, otherwise from U (SteadyResult::predictor_used says which). An
+  /// iterate from the predictor that needs under-relaxation (the line search or positivity) or
+  /// fails is not accepted: Newton goes back to U once and continues from there, so a guess
+  /// outside Newton's basin costs one iterate, not a failed step. On return U holds the
+  /// solution, as in solve(U, ...).
   SteadyResult solve_from(Eigen::VectorXd& U, const Eigen::VectorXd& start, const TimeTerm* time,
                           const SteadyMonitor& monitor = {});
 
@@ -366,6 +375,7 @@ class NewtonKrylovSolver {
   int m_jacobian_vector_evals = 0;
   Eigen::VectorXd m_r, m_rp, m_up, m_diag, m_dU, m_rhs, m_trial, m_ftrial, m_scale, m_row, m_v;
   Eigen::VectorXd m_trial2, m_ftrial2, m_rp2;  // backtracking line search
+  Eigen::VectorXd m_base;                      // solve_from: the state the predictor replaced
   std::vector<double> m_lambda;
 };
 

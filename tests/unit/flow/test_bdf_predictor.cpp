@@ -2,7 +2,8 @@
 // the linear extrapolation from U^(n-1), U^n starts Newton closer to U^(n+1), so a step needs
 // fewer iterates to reach the same absolute target (the stop rule is measured from U^n's
 // residual, not the guess's); a guess that is not admissible is refused and the solve is the
-// plain one bit for bit; a restarted run with the predictor repeats the uninterrupted one.
+// plain one bit for bit; a guess outside Newton's basin is abandoned after one iterate; a
+// restarted run with the predictor repeats the uninterrupted one.
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -73,7 +74,78 @@ Trace run(const std::string& predictor, int steps) {
   return r;
 }
 
+/// One unknown, R(u) = u^3 - 2u + 2: from u = 1 plain Newton cycles (1 -> 0 -> 1), the line
+/// search then ends at |R|'s local minimum near u = sqrt(2/3) where R' = 0; the root is
+/// -1.7693, whose basin holds u = -1.5. So u = 1 has the smaller residual (1 against 1.625)
+/// but lies outside the basin.
+class CycleSystem : public flow::DiscreteSystem {
+ public:
+  int n_cells() const override { return 1; }
+  int n_var() const override { return 1; }
+  void residual(const Eigen::VectorXd& U, Eigen::VectorXd& R) override {
+    R.resize(1);
+    R[0] = U[0] * U[0] * U[0] - 2.0 * U[0] + 2.0;
+  }
+  linalg::BlockSparseMatrix pattern() const override {
+    return linalg::BlockSparseMatrix::from_edges(1, 1, {});
+  }
+  void jacobian(const Eigen::VectorXd& U, linalg::BlockSparseMatrix& J) override {
+    J.zero();
+    const double d = 3.0 * U[0] * U[0] - 2.0;
+    J.add_block(0, 0, &d);
+  }
+  const std::vector<double>& cell_area() const override { return m_area; }
+  void spectral_radius(const Eigen::VectorXd&, std::vector<double>& l) override {
+    l.assign(1, 1.0);
+  }
+  bool admissible(const Eigen::VectorXd& U, int*) const override { return std::isfinite(U[0]); }
+
+ private:
+  std::vector<double> m_area{1.0};
+};
+
+flow::SteadyOptions cycle_options() {
+  flow::SteadyOptions o = flow::SteadyOptions::unsteady_defaults();
+  o.orders = 10.0;
+  o.max_iterations = 20;
+  return o;
+}
+
 }  // namespace
+
+TEST(BdfPredictor, GuessOutsideTheBasinIsAbandonedAfterOneIterate) {
+  CycleSystem sys;
+  // From the guess alone Newton does not converge (it stagnates or fails).
+  {
+    flow::NewtonKrylovSolver s(sys, cycle_options());
+    Eigen::VectorXd U = Eigen::VectorXd::Constant(1, 1.0);
+    bool converged = false;
+    try {
+      converged = s.solve(U).converged;
+    } catch (const flow::SteadySolverError&) {
+    }
+    EXPECT_FALSE(converged);
+  }
+  // With u = -1.5 as the state and u = 1 as the guess: the guess is taken (smaller residual),
+  // its first iterate needs the line search, Newton goes back to -1.5 and converges there.
+  flow::NewtonKrylovSolver s(sys, cycle_options());
+  Eigen::VectorXd U = Eigen::VectorXd::Constant(1, -1.5);
+  std::vector<flow::SteadyIterate> its;
+  const flow::SteadyResult r =
+      s.solve_from(U, Eigen::VectorXd::Constant(1, 1.0), nullptr,
+                   [&](const flow::SteadyIterate& it) { its.push_back(it); });
+  EXPECT_TRUE(r.predictor_used);
+  EXPECT_NEAR(r.predictor_ratio, 1.0 / 1.625, 1e-12);
+  EXPECT_TRUE(r.predictor_abandoned);
+  EXPECT_TRUE(r.converged);
+  EXPECT_NEAR(U[0], -1.769292354238631, 1e-9);
+  ASSERT_GE(its.size(), 3u);
+  EXPECT_NEAR(its[0].predictor_ratio, 1.0 / 1.625, 1e-12);
+  EXPECT_TRUE(its[1].predictor_abandoned);
+  EXPECT_LT(its[1].relaxation, 1.0);
+  EXPECT_NEAR(its[1].rms[0], 1.625, 1e-12);  // back at the state's residual
+  for (std::size_t k = 2; k < its.size(); ++k) EXPECT_FALSE(its[k].predictor_abandoned);
+}
 
 TEST(BdfPredictor, BetterGuessFewerIteratesSameTarget) {
   // The bump sends acoustic waves through the box for the first steps; after them the
