@@ -787,6 +787,32 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
       }
     }
 
+    // The monitor record of this iterate (accepted, or abandoned with the predictor).
+    const auto record = [&](bool abandoned) {
+      rec = SteadyIterate{};
+      rec.iteration = res.iterations;
+      rec.cfl = cfl;
+      rec.rms = rms;
+      rec.relative_drop = ratio(norm, reference());
+      rec.drop_from_first = ratio(norm, norm0);
+      rec.drop_from_max = ratio(norm, norm_max);
+      rec.linear_iterations = lin_its;
+      rec.forcing = step_forcing;
+      rec.linear_density_ratio = step_density_ratio;
+      rec.linear_iterations_first = first_lin_its;
+      rec.linear_density_ratio_first = first_density_ratio;
+      rec.density_check = density_check;
+      rec.density_remainder_ratio = remainder_ratio;
+      rec.refactored = refactored;
+      rec.relaxation = alpha;
+      rec.failed_attempts = consecutive_failures;
+      rec.predictor_abandoned = abandoned;
+      rec.wall_time = elapsed();
+      consecutive_failures = 0;
+      res.history.push_back(rec);
+      if (monitor) monitor(rec);
+    };
+
     if (res.predictor_used && !res.predictor_abandoned && (!failure.empty() || alpha < 1.0)) {
       // The predictor lies outside Newton's basin (an input that changes its ramp, e.g. a
       // channel that stops closing, bends the trajectory the extrapolation follows): go back
@@ -801,21 +827,7 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
       norm = rms[0];
       penalty = 1.0;
       consecutive_failures = 0;
-      rec = SteadyIterate{};
-      rec.iteration = res.iterations;
-      rec.cfl = cfl;
-      rec.rms = rms;
-      rec.relative_drop = ratio(norm, reference());
-      rec.drop_from_first = ratio(norm, norm0);
-      rec.drop_from_max = ratio(norm, norm_max);
-      rec.linear_iterations = lin_its;
-      rec.forcing = step_forcing;
-      rec.refactored = refactored;
-      rec.relaxation = alpha;
-      rec.predictor_abandoned = true;
-      rec.wall_time = elapsed();
-      res.history.push_back(rec);
-      if (monitor) monitor(rec);
+      record(true);
       continue;
     }
 
@@ -859,27 +871,7 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
       norm_max = std::max(norm_max, norm);
     }
 
-    rec = SteadyIterate{};
-    rec.iteration = res.iterations;
-    rec.cfl = cfl;
-    rec.rms = rms;
-    rec.relative_drop = ratio(norm, reference());
-    rec.drop_from_first = ratio(norm, norm0);
-    rec.drop_from_max = ratio(norm, norm_max);
-    rec.linear_iterations = lin_its;
-    rec.forcing = step_forcing;
-    rec.linear_density_ratio = step_density_ratio;
-    rec.linear_iterations_first = first_lin_its;
-    rec.linear_density_ratio_first = first_density_ratio;
-    rec.density_check = density_check;
-    rec.density_remainder_ratio = remainder_ratio;
-    rec.refactored = refactored;
-    rec.relaxation = alpha;
-    rec.failed_attempts = consecutive_failures;
-    rec.wall_time = elapsed();
-    consecutive_failures = 0;
-    res.history.push_back(rec);
-    if (monitor) monitor(rec);
+    record(false);
   }
 
   res.converged = done();

@@ -19,18 +19,15 @@ namespace {
 
 constexpr double kDt = 0.01;
 
-struct Setup {
-  mesh::Mesh2D mesh;
-  std::unique_ptr<flow::FiniteVolume> fv;
-  std::vector<mesh::Vec2> x0;
-};
+using Setup = flow::ftest::MovingBox;
+using flow::ftest::same_bits;
 
 std::unique_ptr<Setup> make() {
-  auto s = std::make_unique<Setup>();
-  s->mesh = mesh::box(1.0, 10, mesh::CellPattern::mixed, 0.2);
-  s->fv = flow::ftest::make_laminar_box_case(s->mesh);
-  s->x0 = s->mesh.nodes;
-  return s;
+  return flow::ftest::make_moving_box();
+}
+
+flow::MotionFunction motion(const Setup& s) {
+  return flow::ftest::wave_motion(s);
 }
 
 flow::TimeOptions options(const std::string& predictor) {
@@ -40,17 +37,6 @@ flow::TimeOptions options(const std::string& predictor) {
   o.newton = flow::SteadyOptions::unsteady_defaults();
   o.predictor = predictor;
   return o;
-}
-
-const ale::AnalyticWave wave{0.03, 1.0, 2.0 * M_PI, mesh::Vec2(1.0, 0.7)};
-
-flow::MotionFunction motion(const Setup& s) {
-  return [&s](double t, std::vector<mesh::Vec2>& x) { wave.positions(t, s.x0, x); };
-}
-
-bool same_bits(const Eigen::VectorXd& a, const Eigen::VectorXd& b) {
-  return a.size() == b.size() &&
-         std::memcmp(a.data(), b.data(), sizeof(double) * static_cast<std::size_t>(a.size())) == 0;
 }
 
 struct Trace {
