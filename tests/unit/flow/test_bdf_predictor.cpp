@@ -19,15 +19,17 @@ namespace {
 
 constexpr double kDt = 0.01;
 
-using Setup = flow::ftest::MovingBox;
 using flow::ftest::same_bits;
 
-std::unique_ptr<Setup> make() {
-  return flow::ftest::make_moving_box();
-}
-
-flow::MotionFunction motion(const Setup& s) {
-  return flow::ftest::wave_motion(s);
+// An implicit relaxation towards the freestream, (U - U_inf) / 0.05 added to the residual: a
+// time term without a BDF history, for calling solve_from directly.
+flow::TimeTerm relaxing_term(const flow::ftest::MovingBox& s) {
+  flow::TimeTerm term;
+  const int n = s.fv->n_unknowns();
+  term.diag = Eigen::VectorXd::Constant(n, 20.0);
+  term.rhs = -20.0 * s.fv->freestream_field();
+  term.scale = 20.0;
+  return term;
 }
 
 flow::TimeOptions options(const std::string& predictor) {
@@ -46,12 +48,12 @@ struct Trace {
 };
 
 Trace run(const std::string& predictor, int steps) {
-  auto s = make();
+  auto s = flow::ftest::make_moving_box();
   flow::BdfIntegrator integ(*s->fv, s->mesh, options(predictor), {});
   integ.initialize(0.0, flow::ftest::bumped_freestream(*s->fv, s->mesh, 0.05));
   Trace r;
   for (int n = 0; n < steps; ++n) {
-    const flow::BdfStepReport rep = integ.step(kDt, motion(*s));
+    const flow::BdfStepReport rep = integ.step(kDt, flow::ftest::wave_motion(*s));
     r.newton += rep.newton_iterations;
     r.used += rep.predictor_used;
     r.states.push_back(integ.state());
@@ -162,16 +164,12 @@ TEST(BdfPredictor, BetterGuessFewerIteratesSameTarget) {
 }
 
 TEST(BdfPredictor, AnInadmissibleGuessIsRefusedAndChangesNothing) {
-  auto a = make();
-  auto b = make();
+  auto a = flow::ftest::make_moving_box();
+  auto b = flow::ftest::make_moving_box();
   const Eigen::VectorXd U0 = flow::ftest::bumped_freestream(*a->fv, a->mesh, 0.05);
   flow::NewtonKrylovSolver sa(*a->fv, flow::SteadyOptions::unsteady_defaults());
   flow::NewtonKrylovSolver sb(*b->fv, flow::SteadyOptions::unsteady_defaults());
-  flow::TimeTerm term;
-  const int n = a->fv->n_unknowns();
-  term.diag = Eigen::VectorXd::Constant(n, 20.0);
-  term.rhs = -20.0 * a->fv->freestream_field();
-  term.scale = 20.0;
+  const flow::TimeTerm term = relaxing_term(*a);
   Eigen::VectorXd Ua = U0, Ub = U0;
   const flow::SteadyResult ra = sa.solve(Ua, &term);
   Eigen::VectorXd bad = U0;
@@ -188,13 +186,9 @@ TEST(BdfPredictor, AnInadmissibleGuessIsRefusedAndChangesNothing) {
 TEST(BdfPredictor, GuessCloserThanTheStartIsUsedAndTheTargetStaysTheStarts) {
   // solve_from with the solution itself as the guess: taken, and it already meets the rule
   // measured from U's residual, so no iterate is needed.
-  auto a = make();
+  auto a = flow::ftest::make_moving_box();
   flow::NewtonKrylovSolver s(*a->fv, flow::SteadyOptions::unsteady_defaults());
-  flow::TimeTerm term;
-  const int n = a->fv->n_unknowns();
-  term.diag = Eigen::VectorXd::Constant(n, 20.0);
-  term.rhs = -20.0 * a->fv->freestream_field();
-  term.scale = 20.0;
+  const flow::TimeTerm term = relaxing_term(*a);
   const Eigen::VectorXd U0 = flow::ftest::bumped_freestream(*a->fv, a->mesh, 0.05);
   Eigen::VectorXd U = U0;
   flow::SteadyOptions tight = flow::SteadyOptions::unsteady_defaults();
@@ -213,26 +207,26 @@ TEST(BdfPredictor, GuessCloserThanTheStartIsUsedAndTheTargetStaysTheStarts) {
 
 TEST(BdfPredictor, RestartWithThePredictorIsBitwiseIdentical) {
   const int n_first = 10, n_more = 3;
-  auto a = make();
+  auto a = flow::ftest::make_moving_box();
   flow::BdfIntegrator full(*a->fv, a->mesh, options("linear"), {});
   full.initialize(0.0, flow::ftest::bumped_freestream(*a->fv, a->mesh, 0.05));
-  for (int n = 0; n < n_first; ++n) full.step(kDt, motion(*a));
+  for (int n = 0; n < n_first; ++n) full.step(kDt, flow::ftest::wave_motion(*a));
   const flow::BdfLevels levels = full.levels();
   const flow::RefactorHistory hist = full.refactor_history();
   const std::vector<double> matrix = full.factorized_matrix();
   std::vector<Eigen::VectorXd> expected;
   for (int n = 0; n < n_more; ++n) {
-    const flow::BdfStepReport r = full.step(kDt, motion(*a));
+    const flow::BdfStepReport r = full.step(kDt, flow::ftest::wave_motion(*a));
     EXPECT_EQ(r.predictor_used, 1);
     expected.push_back(full.state());
   }
-  auto b = make();
+  auto b = flow::ftest::make_moving_box();
   flow::BdfIntegrator cont(*b->fv, b->mesh, options("linear"), {});
   cont.initialize(0.0, b->fv->freestream_field());
   cont.restore(levels);
   cont.restore_factorization(hist, matrix);
   for (int n = 0; n < n_more; ++n) {
-    cont.step(kDt, motion(*b));
+    cont.step(kDt, flow::ftest::wave_motion(*b));
     EXPECT_TRUE(same_bits(cont.state(), expected[n])) << "step " << n_first + n + 1;
   }
 }

@@ -17,16 +17,7 @@
 
 namespace {
 
-using Setup = flow::ftest::MovingBox;
 using flow::ftest::same_bits;
-
-std::unique_ptr<Setup> make() {
-  return flow::ftest::make_moving_box();
-}
-
-flow::MotionFunction motion(const Setup& s) {
-  return flow::ftest::wave_motion(s);
-}
 
 Eigen::VectorXd initial(const flow::ftest::MovingBox& s) {
   return flow::ftest::bumped_freestream(*s.fv, s.mesh, 0.05);
@@ -47,10 +38,10 @@ class BdfRestartWith : public ::testing::TestWithParam<std::string> {};
 
 TEST_P(BdfRestartWith, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   const int n_first = 3, n_more = 4;
-  auto a = make();
+  auto a = flow::ftest::make_moving_box();
   flow::BdfIntegrator full(*a->fv, a->mesh, options(GetParam()), {});
   full.initialize(0.0, initial(*a));
-  for (int n = 0; n < n_first; ++n) full.step(0.05, motion(*a));
+  for (int n = 0; n < n_first; ++n) full.step(0.05, flow::ftest::wave_motion(*a));
   // What a checkpoint carries.
   const flow::BdfLevels levels = full.levels();
   const flow::RefactorHistory hist = full.refactor_history();
@@ -60,7 +51,7 @@ TEST_P(BdfRestartWith, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   std::vector<Eigen::VectorXd> expected;
   int refactored_after = 0;
   for (int n = 0; n < n_more; ++n) {
-    const flow::BdfStepReport r = full.step(0.05, motion(*a));
+    const flow::BdfStepReport r = full.step(0.05, flow::ftest::wave_motion(*a));
     if (n == 0) refactored_after = r.factorizations;
     expected.push_back(full.state());
   }
@@ -68,13 +59,13 @@ TEST_P(BdfRestartWith, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   ASSERT_EQ(refactored_after, 0) << "the step after the restart point refactored";
 
   // Restarted with the factorization: identical to the last bit.
-  auto b = make();
+  auto b = flow::ftest::make_moving_box();
   flow::BdfIntegrator cont(*b->fv, b->mesh, options(GetParam()), {});
   cont.initialize(0.0, b->fv->freestream_field());
   cont.restore(levels);
   cont.restore_factorization(hist, matrix);
   for (int n = 0; n < n_more; ++n) {
-    cont.step(0.05, motion(*b));
+    cont.step(0.05, flow::ftest::wave_motion(*b));
     EXPECT_TRUE(same_bits(cont.state(), expected[n])) << "step " << n_first + n + 1;
   }
 
@@ -82,11 +73,11 @@ TEST_P(BdfRestartWith, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
   // within the Newton tolerance (each step stops after a 3-order drop of its residual: measured
   // 1.4e-5 against |U| up to 45, i.e. 3e-7 relative), which is what the kept factorization
   // avoids.
-  auto c = make();
+  auto c = flow::ftest::make_moving_box();
   flow::BdfIntegrator cold(*c->fv, c->mesh, options(GetParam()), {});
   cold.initialize(0.0, c->fv->freestream_field());
   cold.restore(levels);
-  const flow::BdfStepReport r = cold.step(0.05, motion(*c));
+  const flow::BdfStepReport r = cold.step(0.05, flow::ftest::wave_motion(*c));
   EXPECT_EQ(r.factorizations, 1);
   EXPECT_FALSE(same_bits(cold.state(), expected[0]));
   EXPECT_LT((cold.state() - expected[0]).lpNorm<Eigen::Infinity>(),
@@ -98,7 +89,7 @@ TEST_P(BdfRestartWith, KeptFactorizationMakesTheContinuationBitwiseIdentical) {
 INSTANTIATE_TEST_SUITE_P(Flow, BdfRestartWith, ::testing::Values("umfpack", "schwarz"));
 
 TEST(BdfRestart, RestoreFactorizationRejectsInconsistentInput) {
-  auto a = make();
+  auto a = flow::ftest::make_moving_box();
   flow::BdfIntegrator integ(*a->fv, a->mesh, options(), {});
   integ.initialize(0.0, initial(*a));
   const std::size_t n = integ.factorized_matrix_values();
