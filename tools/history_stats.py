@@ -1,0 +1,102 @@
+#!/usr/bin/python3
+"""Fluctuation statistics of bleedfoil runs over a time window, from their history.csv.
+
+usage: tools/history_stats.py RUN_DIR [RUN_DIR ...] [--from T0] [--to T1]
+                              [--columns p[sensor],CL] [--out PNG]
+
+For every run and column, over T0 <= Cur_Time <= T1: the mean; the peak-to-peak and the standard
+deviation about the least-squares line through the window (so a slow drift does not count as a
+fluctuation); the dominant frequency (the largest peak of the Hann-windowed spectrum of that
+detrended signal, excluding zero; resolution 1 / (T1 - T0)); and the range of the input u. Prints
+a Markdown table. --out writes one figure with a panel per column (and u), every run in each.
+"""
+import argparse
+import csv
+import math
+import sys
+
+import numpy as np
+
+
+def load(run):
+    path = f"{run}/history.csv"
+    try:
+        with open(path, newline="") as f:
+            rows = list(csv.reader(f))
+    except OSError as e:
+        sys.exit(f"history_stats.py: cannot read {path}: {e.strerror}")
+    if len(rows) < 2:
+        sys.exit(f"history_stats.py: {path} has no rows")
+    header = rows[0]
+    data = np.array([[float(v) for v in r] for r in rows[1:] if len(r) == len(header)])
+    return header, data, path
+
+
+def column(header, data, name, path):
+    if name not in header:
+        sys.exit(f"history_stats.py: {path} has no column '{name}' (columns: {', '.join(header)})")
+    return data[:, header.index(name)]
+
+
+def stats(t, y):
+    line = np.polyfit(t, y, 1)
+    d = y - np.polyval(line, t)
+    spectrum = np.abs(np.fft.rfft(d * np.hanning(len(d))))
+    freq = np.fft.rfftfreq(len(d), float(np.median(np.diff(t))))
+    k = 1 + int(np.argmax(spectrum[1:])) if len(spectrum) > 1 else 0
+    return y.mean(), d.max() - d.min(), d.std(), freq[k]
+
+
+def main():
+    p = argparse.ArgumentParser(description=__doc__.split("\n")[0])
+    p.add_argument("runs", nargs="+")
+    p.add_argument("--from", dest="t0", type=float, default=-math.inf)
+    p.add_argument("--to", dest="t1", type=float, default=math.inf)
+    p.add_argument("--columns", default="p[sensor],CL")
+    p.add_argument("--out")
+    a = p.parse_args()
+    cols = [c for c in a.columns.split(",") if c]
+    print(f"| run | column | window | mean | peak to peak (detrended) | std (detrended) | "
+          f"dominant f | u |")
+    print("|---|---|---|---|---|---|---|---|")
+    loaded = []
+    for run in a.runs:
+        header, data, path = load(run)
+        t = column(header, data, "Cur_Time", path)
+        u = column(header, data, "u", path)
+        m = (t >= a.t0) & (t <= a.t1)
+        if m.sum() < 8:
+            sys.exit(f"history_stats.py: {path} has {int(m.sum())} rows in "
+                     f"{a.t0} <= t <= {a.t1} (at least 8 needed)")
+        loaded.append((run, header, data, path, t, u))
+        for c in cols:
+            mean, pp, sd, f = stats(t[m], column(header, data, c, path)[m])
+            print(f"| {run.rstrip('/').split('/')[-1]} | {c} | {t[m][0]:.2f}-{t[m][-1]:.2f} | "
+                  f"{mean:.5f} | {pp:.2e} | {sd:.1e} | {f:.3f} | "
+                  f"{u[m].min():.3f}-{u[m].max():.3f} |")
+    if a.out:
+        import matplotlib
+        matplotlib.use("Agg")
+        import matplotlib.pyplot as plt
+        fig, axes = plt.subplots(len(cols) + 1, 1, sharex=True, figsize=(9, 2.4 * (len(cols) + 1)))
+        for run, header, data, path, t, u in loaded:
+            label = run.rstrip("/").split("/")[-1]
+            for ax, c in zip(axes, cols):
+                ax.plot(t, column(header, data, c, path), lw=0.8, label=label)
+                ax.set_ylabel(c)
+            axes[-1].plot(t, u, lw=0.8, label=label)
+        axes[-1].set_ylabel("u")
+        axes[-1].set_xlabel("t")
+        for ax in axes:
+            if math.isfinite(a.t0):
+                ax.axvline(a.t0, color="0.6", lw=0.5)
+            if math.isfinite(a.t1):
+                ax.axvline(a.t1, color="0.6", lw=0.5)
+        axes[0].legend(fontsize=8)
+        fig.tight_layout()
+        fig.savefig(a.out, dpi=110)
+        print(f"wrote {a.out}")
+
+
+if __name__ == "__main__":
+    main()
