@@ -11,31 +11,29 @@ detrended signal, excluding zero; resolution 1 / (T1 - T0)); and the range of th
 a Markdown table. --out writes one figure with a panel per column (and u), every run in each.
 """
 import argparse
-import csv
 import math
 import sys
 
 import numpy as np
 
+from plant_step import read  # history.csv as float columns
+
 
 def load(run):
+    """The run's history.csv as float columns (plant_step.read), the missing file named."""
     path = f"{run}/history.csv"
     try:
-        with open(path, newline="") as f:
-            rows = list(csv.reader(f))
+        return read(path), path
     except OSError as e:
         sys.exit(f"history_stats.py: cannot read {path}: {e.strerror}")
-    if len(rows) < 2:
+    except IndexError:
         sys.exit(f"history_stats.py: {path} has no rows")
-    header = rows[0]
-    data = np.array([[float(v) for v in r] for r in rows[1:] if len(r) == len(header)])
-    return header, data, path
 
 
-def column(header, data, name, path):
-    if name not in header:
-        sys.exit(f"history_stats.py: {path} has no column '{name}' (columns: {', '.join(header)})")
-    return data[:, header.index(name)]
+def column(hist, name, path):
+    if name not in hist:
+        sys.exit(f"history_stats.py: {path} has no column '{name}' (columns: {', '.join(hist)})")
+    return hist[name]
 
 
 def stats(t, y):
@@ -61,16 +59,16 @@ def main():
     print("|---|---|---|---|---|---|---|---|")
     loaded = []
     for run in a.runs:
-        header, data, path = load(run)
-        t = column(header, data, "Cur_Time", path)
-        u = column(header, data, "u", path)
+        hist, path = load(run)
+        t = column(hist, "Cur_Time", path)
+        u = column(hist, "u", path)
         m = (t >= a.t0) & (t <= a.t1)
         if m.sum() < 8:
             sys.exit(f"history_stats.py: {path} has {int(m.sum())} rows in "
                      f"{a.t0} <= t <= {a.t1} (at least 8 needed)")
-        loaded.append((run, header, data, path, t, u))
+        loaded.append((run, hist, path, t, u))
         for c in cols:
-            mean, pp, sd, f = stats(t[m], column(header, data, c, path)[m])
+            mean, pp, sd, f = stats(t[m], column(hist, c, path)[m])
             print(f"| {run.rstrip('/').split('/')[-1]} | {c} | {t[m][0]:.2f}-{t[m][-1]:.2f} | "
                   f"{mean:.5f} | {pp:.2e} | {sd:.1e} | {f:.3f} | "
                   f"{u[m].min():.3f}-{u[m].max():.3f} |")
@@ -79,10 +77,10 @@ def main():
         matplotlib.use("Agg")
         import matplotlib.pyplot as plt
         fig, axes = plt.subplots(len(cols) + 1, 1, sharex=True, figsize=(9, 2.4 * (len(cols) + 1)))
-        for run, header, data, path, t, u in loaded:
+        for run, hist, path, t, u in loaded:
             label = run.rstrip("/").split("/")[-1]
             for ax, c in zip(axes, cols):
-                ax.plot(t, column(header, data, c, path), lw=0.8, label=label)
+                ax.plot(t, column(hist, c, path), lw=0.8, label=label)
                 ax.set_ylabel(c)
             axes[-1].plot(t, u, lw=0.8, label=label)
         axes[-1].set_ylabel("u")
