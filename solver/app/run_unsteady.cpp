@@ -16,6 +16,7 @@
 #include "ale/actuator.hpp"
 #include "control/plant.hpp"
 #include "solver/app/closed_loop.hpp"
+#include "solver/app/progress.hpp"
 #include "solver/app/run.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/checkpoint.hpp"
@@ -567,6 +568,9 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
            : std::string());
   // Row n: the state at t_n. A controller sample due at t_n is taken first (the sensor is read
   // from this state and the new command starts its ramp here), then the history row is written.
+  // The progress line's time to finish, from the last 50 steps (progress.hpp).
+  EtaEstimator eta_rate(50);
+  eta_rate.add(restart_time ? std::lround(*restart_time / c.time.dt) : 0, 0.0);
   auto observe = [&](long n, const flow::BdfStepReport* rep) {
     const double t = integ.time();
     const std::vector<double> p = probes.sample(fv, integ.state(), flow::ProbeQuantity::pressure);
@@ -620,9 +624,9 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
         std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     reg.set("Time(sec)", wall);
     hist.write_row(reg);
+    if (rep) eta_rate.add(n, wall);
     if (tty || n % c.output.screen_every == 0 || n == n_steps) {
-      const long first = restart_time ? std::lround(*restart_time / c.time.dt) : 0;
-      const double eta = n > first ? wall / static_cast<double>(n - first) * (n_steps - n) : 0.0;
+      const double eta = eta_rate.eta(n_steps - n);
       std::cout << fmt::format(
                        "{}step {:6d}/{}  t {:8.3f}  y {:9.5f}{}  CL {:8.5f}  CD {:8.5f}  newton "
                        "{:2.0f}  lin {:4.0f}  {:7.1f} s  ETA {:7.1f} s{}",
