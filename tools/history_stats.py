@@ -2,13 +2,17 @@
 """Fluctuation statistics of bleedfoil runs over a time window, from their history.csv.
 
 usage: tools/history_stats.py RUN_DIR [RUN_DIR ...] [--from T0] [--to T1]
-                              [--columns p[sensor],CL] [--out PNG]
+                              [--columns p[sensor],CL] [--base BASE_DIR] [--out PNG]
 
 For every run and column, over T0 <= Cur_Time <= T1: the mean; the peak-to-peak and the standard
 deviation about the least-squares line through the window (so a slow drift does not count as a
 fluctuation); the dominant frequency (the largest peak of the Hann-windowed spectrum of that
 detrended signal, excluding zero; resolution 1 / (T1 - T0)); and the range of the input u. Prints
 a Markdown table. --out writes one figure with a panel per column (and u), every run in each.
+--base: the statistics are of the difference run - base (the same column of BASE_DIR at the same
+Cur_Time, e.g. the same start with the input left alone); BASE_DIR must have every row of the
+window (times equal to 1e-9), else the error names the first missing time. The figure shows
+the columns themselves.
 """
 import argparse
 import math
@@ -51,8 +55,13 @@ def main():
     p.add_argument("--from", dest="t0", type=float, default=-math.inf)
     p.add_argument("--to", dest="t1", type=float, default=math.inf)
     p.add_argument("--columns", default="p[sensor],CL")
+    p.add_argument("--base", help="run whose column is subtracted at the same times")
     p.add_argument("--out")
     a = p.parse_args()
+    base = None
+    if a.base:
+        bh, bpath = load(a.base)
+        base = (bh, bpath, column(bh, "Cur_Time", bpath))
     cols = [c for c in a.columns.split(",") if c]
     print(f"| run | column | window | mean | peak to peak (detrended) | std (detrended) | "
           f"dominant f | u |")
@@ -67,9 +76,20 @@ def main():
             sys.exit(f"history_stats.py: {path} has {int(m.sum())} rows in "
                      f"{a.t0} <= t <= {a.t1} (at least 8 needed)")
         loaded.append((run, hist, path, t, u))
+        if base:
+            bh, bpath, bt = base
+            idx = np.searchsorted(bt, t[m] - 1e-9)
+            ok = (idx < len(bt)) & (np.abs(bt[np.minimum(idx, len(bt) - 1)] - t[m]) <= 1e-9)
+            if not ok.all():
+                sys.exit(f"history_stats.py: {bpath} has no row at t = {t[m][~ok][0]:.6g} "
+                         f"(--base needs every time of the window of {path})")
         for c in cols:
-            mean, pp, sd, f = stats(t[m], column(hist, c, path)[m])
-            print(f"| {run.rstrip('/').split('/')[-1]} | {c} | {t[m][0]:.2f}-{t[m][-1]:.2f} | "
+            y = column(hist, c, path)[m]
+            if base:
+                y = y - column(bh, c, bpath)[idx]
+            mean, pp, sd, f = stats(t[m], y)
+            label = f"{c} - base" if base else c
+            print(f"| {run.rstrip('/').split('/')[-1]} | {label} | {t[m][0]:.2f}-{t[m][-1]:.2f} | "
                   f"{mean:.5f} | {pp:.2e} | {sd:.1e} | {f:.3f} | "
                   f"{u[m].min():.3f}-{u[m].max():.3f} |")
     if a.out:

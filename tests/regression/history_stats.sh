@@ -32,4 +32,24 @@ if /usr/bin/python3 "$src/tools/history_stats.py" "$tmp/missing" 2> "$tmp/err"; 
   echo "FAIL: a missing run directory was accepted"; exit 1
 fi
 grep -q "missing/history.csv" "$tmp/err" || { echo "FAIL: error does not name the file"; cat "$tmp/err"; exit 1; }
+# --base: the same signal without the cosine as the baseline leaves the cosine alone (mean
+# 0.005 / 801 = 6.2e-6, printed 0.00001, the same peak to peak, std and frequency).
+mkdir -p "$tmp/base" "$tmp/short"
+/usr/bin/python3 - "$tmp/base/history.csv" "$tmp/short/history.csv" <<'PY'
+import sys
+for path, last in ((sys.argv[1], 1201), (sys.argv[2], 1000)):
+    with open(path, "w") as f:
+        f.write('"Time_Iter","Cur_Time","CL","p[sensor]","u"\n')
+        for n in range(last):
+            t = n / 40
+            f.write(f"{n},{t!r},0.8,{17.6 + 0.001 * t!r},0.29\n")
+PY
+row=$(/usr/bin/python3 "$src/tools/history_stats.py" "$tmp/run" --from 10 --to 30 --columns 'p[sensor]' \
+  --base "$tmp/base" | tail -1)
+want='| run | p[sensor] - base | 10.00-30.00 | 0.00001 | 1.00e-02 | 3.5e-03 | 0.699 | 0.290-0.290 |'
+[ "$row" = "$want" ] || { echo "FAIL: --base got '$row', want '$want'"; exit 1; }
+if /usr/bin/python3 "$src/tools/history_stats.py" "$tmp/run" --from 10 --to 30 --base "$tmp/short" 2> "$tmp/err"; then
+  echo "FAIL: a baseline without the window's rows was accepted"; exit 1
+fi
+grep -q "short/history.csv has no row at t = 25" "$tmp/err" || { echo "FAIL: error does not name the missing time"; cat "$tmp/err"; exit 1; }
 echo ok
