@@ -115,8 +115,8 @@ def main() -> int:
         import matplotlib.pyplot as plt
 
         fig, ax = plt.subplots(3, 1, sharex=True, figsize=(8, 7))
-        ax[0].plot(t, y, label="y (steps)")
-        ax[0].plot(t, yb, "--", label="y (channel open)")
+        ax[0].plot(t, y, label=f"y ({Path(a.step_dir).name})")
+        ax[0].plot(t, yb, "--", label=f"y ({Path(a.base_dir).name}, base)")
         ax[0].set_ylabel("sensor p")
         ax[0].legend()
         ax[1].plot(t, dy, label="dy, channel open" if a.also else "dy")
