@@ -570,7 +570,7 @@ int run_unsteady(Case& c, const std::filesystem::path& out, const std::string& r
   // from this state and the new command starts its ramp here), then the history row is written.
   // The progress line's time to finish, from the last 50 steps (progress.hpp).
   EtaEstimator eta_rate(50);
-  eta_rate.add(restart_time ? std::lround(*restart_time / c.time.dt) : 0, 0.0);
+  eta_rate.add(integ.step_index(), 0.0);  // the start (0, or the restart's step)
   auto observe = [&](long n, const flow::BdfStepReport* rep) {
     const double t = integ.time();
     const std::vector<double> p = probes.sample(fv, integ.state(), flow::ProbeQuantity::pressure);
