@@ -44,10 +44,13 @@ struct FaceCtx {
 };
 
 /// Boundary-face flux times length (see bc.hpp), templated for the Jacobian.
+/// `face_grad` (optional): the gradient at the face itself (quadratic boundary gradient), used
+/// as it is instead of `avg` corrected by the two-point difference along d.
 template <class S, int NV, class Avg = Gradients>
 State<S, NV> boundary_flux(const BoundaryCondition& bc, const BoundaryFace& bf,
                            const State<S, NV>& Uin, const State<S, NV>& Uc, bool same,
-                           const Avg& avg, const Vec2& d, double len, const FaceCtx& c) {
+                           const Avg& avg, const Vec2& d, double len, const FaceCtx& c,
+                           const Avg* face_grad = nullptr) {
   State<S, NV> Ub;
   bc.state(bf, Uin, Ub);
   const FaceMotion fm{bf.n, bf.vgn};
@@ -65,8 +68,13 @@ State<S, NV> boundary_flux(const BoundaryCondition& bc, const BoundaryFace& bf,
       bc.state(bf, Uc, Ubv);
     const State<S, NV> Wc = to_primitive<S, NV>(Uc, *c.gas);
     const State<S, NV> Wb = to_primitive<S, NV>(Ubv, *c.gas);
-    const auto gq = face_gradient_t<S, Avg>(avg, gradient_variables_t<S, NV>(Wc, *c.gas),
-                                            gradient_variables_t<S, NV>(Wb, *c.gas), d);
+    std::array<std::array<S, 2>, 4> gq;
+    if (face_grad) {
+      for (int j = 0; j < 4; ++j) gq[j] = {S((*face_grad)(0, j)), S((*face_grad)(1, j))};
+    } else {
+      gq = face_gradient_t<S, Avg>(avg, gradient_variables_t<S, NV>(Wc, *c.gas),
+                                   gradient_variables_t<S, NV>(Wb, *c.gas), d);
+    }
     State<S, NV> Fv = viscous_flux_t<S, NV>(Wb, gq, bf.n, *c.gas, *c.visc, *c.sa);
     if (bc.adiabatic()) Fv[3] = Wb[1] * Fv[1] + Wb[2] * Fv[2];
     for (int k = 0; k < NV; ++k) F[k] = F[k] - Fv[k];
@@ -184,6 +192,11 @@ FiniteVolume::FiniteVolume(const mesh::Mesh2D& mesh, FlowConfig flow, NumericsCo
   m_face_lambda.resize(nf);
   m_source_integral.assign(static_cast<std::size_t>(nc) * m_nv, 0.0);
   m_lsq.build(m_mesh, m_num.gradient, m_num.gradient_stencil);  // stencil and coefficients
+  m_quadratic_bgrad = m_num.boundary_gradient == BoundaryGradient::quadratic;
+  if (m_quadratic_bgrad) {
+    m_bfg.build(m_mesh);
+    m_bgrad.resize(static_cast<std::size_t>(nb) * m_ng);
+  }
   update_geometry();
 }
 
@@ -196,6 +209,7 @@ std::vector<std::string> FiniteVolume::wall_tags() const {
 
 void FiniteVolume::update_geometry() {
   m_lsq.update_geometry(m_mesh);
+  if (m_quadratic_bgrad) m_bfg.update_geometry(m_mesh);
   const int nc = m_mesh.n_cells();
   m_wall_distance.assign(nc, kNoWall);
   if (m_nv == 5 && !wall_tags().empty()) {
@@ -311,6 +325,8 @@ void FiniteVolume::prepare_gradients(const double* Ug) {
     q[NV] = temperature(w[0], w[3], m_gas);
   }
   m_lsq.compute(m_mesh, NG, m_qc.data(), m_qb.data(), m_grad.data());
+  if (m_quadratic_bgrad) m_bfg.compute(m_mesh, NG, m_qc.data(), m_qb.data(), m_bgrad.data());
+  if (m_quadratic_bgrad) m_bfg.owner_gradients(m_mesh, NG, m_qc.data(), m_qb.data(), m_grad.data());
 }
 
 template <int NV>
@@ -426,8 +442,13 @@ void FiniteVolume::assemble(const double* U, double* R, bool second_order, const
           second_order
               ? to_conservative<double, NV>(reconstruct<NV>(WLc, gL, phiL, d, sa_first), m_gas)
               : ULc;
-      const State<double, NV> F = boundary_flux<double, NV>(
-          *m_bcs[fc.tag], bf, Uin, ULc, !second_order, gradient_block(gL, NV), d, len, ctx);
+      const int b = f - m_mesh.n_interior_faces;
+      Gradients gfb;
+      const bool quad = m_quadratic_bgrad && m_bfg.available(b);
+      if (quad) gfb = gradient_block(m_bgrad.data() + static_cast<std::size_t>(b) * NG, NV);
+      const State<double, NV> F =
+          boundary_flux<double, NV>(*m_bcs[fc.tag], bf, Uin, ULc, !second_order,
+                                    gradient_block(gL, NV), d, len, ctx, quad ? &gfb : nullptr);
       for (int k = 0; k < NV; ++k) out[k] = F[k];
     }
   }
@@ -542,6 +563,14 @@ void FiniteVolume::jacobian_vector_t(const double* U, const double* V, double* J
   }
   m_lsq.compute(m_mesh, NG, b.qc.data(), b.qb.data(), b.grad.data());
   m_lsq.compute(m_mesh, NG, b.dqc.data(), b.dqb.data(), b.dgrad.data());
+  if (m_quadratic_bgrad) {
+    b.bgrad.resize(b.qb.size());
+    b.dbgrad.resize(b.qb.size());
+    m_bfg.compute(m_mesh, NG, b.qc.data(), b.qb.data(), b.bgrad.data());
+    m_bfg.compute(m_mesh, NG, b.dqc.data(), b.dqb.data(), b.dbgrad.data());
+    m_bfg.owner_gradients(m_mesh, NG, b.qc.data(), b.qb.data(), b.grad.data());
+    m_bfg.owner_gradients(m_mesh, NG, b.dqc.data(), b.dqb.data(), b.dgrad.data());
+  }
 
   const bool sa_first = m_num.sa_convection == SaConvection::first;
   const FaceCtx ctx{&m_gas, &m_visc, &m_flow.sa, m_num.flux, m_num.roe, m_flow.viscous()};
@@ -600,9 +629,16 @@ void FiniteVolume::jacobian_vector_t(const double* U, const double* V, double* J
       const State<D1, NV> Uin = to_conservative<D1, NV>(
           reconstruct_dual<NV>(b.W.data() + oL * NV, b.dW.data() + oL * NV, gL, dgL, d, sa_first),
           m_gas);
+      const int bi = f - nif;
+      const bool quad = m_quadratic_bgrad && m_bfg.available(bi);
+      DualGradients<D1> gfb;
+      if (quad) {
+        const std::size_t ob = static_cast<std::size_t>(bi) * NG;
+        gfb = dual_gradient_block(b.bgrad.data() + ob, b.dbgrad.data() + ob, nullptr, nullptr, NV);
+      }
       F = boundary_flux<D1, NV, DualGradients<D1>>(
           *m_bcs[fc.tag], boundary_face(f), Uin, Uc, false,
-          dual_gradient_block(gL, dgL, nullptr, nullptr, NV), d, len, ctx);
+          dual_gradient_block(gL, dgL, nullptr, nullptr, NV), d, len, ctx, quad ? &gfb : nullptr);
       for (int k = 0; k < NV; ++k) out[k] = F[k].d[0];
     }
   }
@@ -695,8 +731,33 @@ void FiniteVolume::jacobian_t(const double* U, linalg::BlockSparseMatrix& J) {
       State<D, NV> u;
       for (int k = 0; k < NV; ++k) u[k] = D::seed(U[static_cast<std::size_t>(L) * NV + k], k);
       const Vec2 d = m_mesh.face_centroid[f] - m_mesh.cell_centroid[L];
-      const State<D, NV> F = boundary_flux<D, NV>(*m_bcs[fc.tag], boundary_face(f), u, u, true,
-                                                  gradient_block(gL, NV), d, len, ctx);
+      const int bi = f - m_mesh.n_interior_faces;
+      State<D, NV> F;
+      if (m_quadratic_bgrad && m_bfg.available(bi) && ctx.viscous) {
+        // The quadratic face gradient, linearised in the owner's value and the face's own
+        // boundary value (the other stencil values are frozen, like the cell gradients here).
+        const Gradients gf = gradient_block(m_bgrad.data() + static_cast<std::size_t>(bi) * NG, NV);
+        const BoundaryFace bf = boundary_face(f);
+        State<D, NV> ub;
+        m_bcs[fc.tag]->state(bf, u, ub);
+        const auto qc = gradient_variables_t<D, NV>(to_primitive<D, NV>(u, m_gas), m_gas);
+        const auto qb = gradient_variables_t<D, NV>(to_primitive<D, NV>(ub, m_gas), m_gas);
+        const Vec2& ac = m_bfg.owner_coefficient(bi);
+        const Vec2& ab = m_bfg.self_coefficient(bi);
+        DualGradients<D> frozen, lin;
+        for (int j = 0; j < 4; ++j) {
+          const D dqc = qc[j] - qc[j].v, dqb = qb[j] - qb[j].v;
+          for (int i = 0; i < 2; ++i) {
+            frozen(i, j) = D(gf(i, j));
+            lin(i, j) = D(gf(i, j)) + ac[i] * dqc + ab[i] * dqb;
+          }
+        }
+        F = boundary_flux<D, NV, DualGradients<D>>(*m_bcs[fc.tag], bf, u, u, true, frozen, d, len,
+                                                   ctx, &lin);
+      } else {
+        F = boundary_flux<D, NV>(*m_bcs[fc.tag], boundary_face(f), u, u, true,
+                                 gradient_block(gL, NV), d, len, ctx);
+      }
       for (int i = 0; i < NV; ++i)
         for (int k = 0; k < NV; ++k) jl[i * NV + k] = F[i].d[k];
     }
@@ -905,8 +966,14 @@ WallOutputs FiniteVolume::wall_t(const double* U) {
       double yplus = 0.0;
       if (m_flow.viscous() && bc.has_viscous_flux()) {
         const Gradients avg = gradient_block(m_grad.data() + static_cast<std::size_t>(c) * NG, NV);
-        const auto gq = face_gradient_t<double>(avg, gradient_variables_t<double, NV>(Wc, m_gas),
-                                                gradient_variables_t<double, NV>(Wb, m_gas), d);
+        auto gq = face_gradient_t<double>(avg, gradient_variables_t<double, NV>(Wc, m_gas),
+                                          gradient_variables_t<double, NV>(Wb, m_gas), d);
+        const int b = f - m_mesh.n_interior_faces;
+        if (m_quadratic_bgrad && m_bfg.available(b)) {
+          const Gradients gf =
+              gradient_block(m_bgrad.data() + static_cast<std::size_t>(b) * NG, NV);
+          for (int j = 0; j < 4; ++j) gq[j] = {gf(0, j), gf(1, j)};
+        }
         const State<double, NV> Fv =
             viscous_flux_t<double, NV>(Wb, gq, bf.n, m_gas, m_visc, m_flow.sa);
         tau = Vec2(Fv[1], Fv[2]);

@@ -169,11 +169,14 @@ class FiniteVolume final : public DiscreteSystem {
   Gas m_gas;
   ViscosityLaw m_visc;
   LeastSquaresGradient m_lsq;
+  /// Quadratic boundary-face gradients (numerics.boundary_gradient = "quadratic" only).
+  BoundaryFaceGradient m_bfg;
+  bool m_quadratic_bgrad = false;
   /// Work arrays of jacobian_vector (values and directional derivatives; kept apart from the
   /// residual's, whose face fluxes and gradients stay those of the last residual call).
   struct JvBuffers {
     std::vector<double> W, dW, qc, dqc, qb, dqb, dflux;
-    std::vector<Vec2> grad, dgrad;
+    std::vector<Vec2> grad, dgrad, bgrad, dbgrad;
   } m_jv;
   linalg::BlockSparseMatrix m_pattern;
   std::vector<int> m_offdiag_slot;  ///< per cell_faces slot: Jacobian slot of (c, neighbour)
@@ -189,6 +192,7 @@ class FiniteVolume final : public DiscreteSystem {
   std::vector<double> m_qc;     ///< gradient fields of U_gradients, n_cells * ng
   std::vector<double> m_qb;     ///< gradient fields at boundary faces, n_bfaces * ng
   std::vector<Vec2> m_grad;     ///< n_cells * ng
+  std::vector<Vec2> m_bgrad;    ///< quadratic boundary-face gradients, n_bfaces * ng
   std::vector<double> m_phi;    ///< limiter, n_cells * nv
   std::vector<double> m_flux;   ///< n_faces * nv
   std::vector<double> m_jface;  ///< n_faces * 2 * nv * nv (row-major dF/dU_L, dF/dU_R)

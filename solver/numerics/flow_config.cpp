@@ -84,6 +84,14 @@ NumericsConfig parse_numerics_config(core::Section s) {
       "face neighbours only (on triangles that stencil makes the unlimited second-order scheme "
       "linearly unstable in some cells; see docs/numerics-steady.md)");
   nc.gradient_stencil = stencil == "face" ? GradientStencil::face : GradientStencil::vertex;
+  const std::string bgrad = s.choice(
+      "boundary_gradient", {"two_point", "quadratic"}, std::string("two_point"),
+      "Gradients at boundary faces and their cells: the owner's cell gradient with its part "
+      "along centroid-to-face replaced by the two-point difference (first-order at the face), or "
+      "a quadratic k-exact fit at the owner cell (second-order; meets the manufactured-solution "
+      "orders but does not converge the TMR flat plate yet: docs/numerics-steady.md, section 10)");
+  nc.boundary_gradient =
+      bgrad == "quadratic" ? BoundaryGradient::quadratic : BoundaryGradient::two_point;
   const std::string lim = s.choice("limiter", {"none", "venkatakrishnan"}, std::string("none"),
                                    "Slope limiter of the linear reconstruction");
   nc.limiter = lim == "venkatakrishnan" ? Limiter::venkatakrishnan : Limiter::none;

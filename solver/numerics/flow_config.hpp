@@ -40,6 +40,10 @@ enum class GradientKind { weighted_least_squares, least_squares, green_gauss, hy
 /// vertex with the cell (its face neighbours included), or only its face neighbours. Green-Gauss
 /// cells always use their faces.
 enum class GradientStencil { vertex, face };
+/// Gradient of the viscous flux at boundary faces (config values "two_point", "quadratic"):
+/// the owner's cell gradient corrected by the two-point difference to the face value, or the
+/// second-order quadratic fit of BoundaryFaceGradient (gradient.hpp).
+enum class BoundaryGradient { two_point, quadratic };
 /// Slope limiter (config values "none", "venkatakrishnan").
 enum class Limiter { none, venkatakrishnan };
 /// Order of the nu_tilde convection (config values "second", "first").
@@ -51,6 +55,7 @@ struct NumericsConfig {
   RoeOptions roe;  ///< entropy fix fraction and low-Mach option
   GradientKind gradient = GradientKind::weighted_least_squares;
   GradientStencil gradient_stencil = GradientStencil::vertex;
+  BoundaryGradient boundary_gradient = BoundaryGradient::two_point;
   Limiter limiter = Limiter::none;
   double venkatakrishnan_k = 5.0;  ///< K in eps^2 = (K h)^3, h = sqrt(cell area)
   SaConvection sa_convection = SaConvection::second;

@@ -1,11 +1,29 @@
 #include "solver/numerics/gradient.hpp"
 
+#include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
 #include <stdexcept>
 #include <string>
 
 namespace flow {
+
+namespace {
+
+/// Cells of every node of m as CSR (offsets, cells), each node's cells in increasing order.
+void cells_of_nodes(const mesh::Mesh2D& m, std::vector<int>& offsets, std::vector<int>& cells) {
+  const int nn = m.n_nodes(), nc = m.n_cells();
+  offsets.assign(nn + 1, 0);
+  for (int v : m.cell_nodes) ++offsets[v + 1];
+  for (int v = 0; v < nn; ++v) offsets[v + 1] += offsets[v];
+  cells.resize(m.cell_nodes.size());
+  std::vector<int> fill(offsets.begin(), offsets.end() - 1);
+  for (int c = 0; c < nc; ++c)
+    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s)
+      cells[fill[m.cell_nodes[s]]++] = c;
+}
+
+}  // namespace
 
 void LeastSquaresGradient::build_least_squares(const mesh::Mesh2D& m, int c, bool weighted) {
   const mesh::Vec2& xc = m.cell_centroid[c];
@@ -56,16 +74,8 @@ void LeastSquaresGradient::build_extended_stencil(const mesh::Mesh2D& m) {
     m_ext_coef.clear();
     return;
   }
-  // Cells of every node (CSR), in increasing cell order.
-  const int nn = m.n_nodes();
-  std::vector<int> node_offsets(nn + 1, 0), node_cells;
-  for (int v : m.cell_nodes) ++node_offsets[v + 1];
-  for (int v = 0; v < nn; ++v) node_offsets[v + 1] += node_offsets[v];
-  node_cells.resize(m.cell_nodes.size());
-  std::vector<int> fill(node_offsets.begin(), node_offsets.end() - 1);
-  for (int c = 0; c < nc; ++c)
-    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s)
-      node_cells[fill[m.cell_nodes[s]]++] = c;
+  std::vector<int> node_offsets, node_cells;
+  cells_of_nodes(m, node_offsets, node_cells);
   std::vector<int> cand;
   for (int c = 0; c < nc; ++c) {
     if (least_squares_cell(m, c)) {
@@ -142,4 +152,173 @@ void LeastSquaresGradient::compute(const mesh::Mesh2D& m, int K, const double* q
     cell_gradient(m, c, K, cell(c), cell, boundary, grad + static_cast<std::size_t>(c) * K);
 }
 
+namespace {
+
+/// Second moments about the centroid per unit area (xx, xy, yy) of every cell (fan triangles).
+std::vector<Eigen::Vector3d> cell_moments(const mesh::Mesh2D& m) {
+  std::vector<Eigen::Vector3d> out(m.n_cells(), Eigen::Vector3d::Zero());
+  for (int c = 0; c < m.n_cells(); ++c) {
+    const int o = m.cell_offsets[c];
+    const int nn = m.cell_offsets[c + 1] - o;
+    const mesh::Vec2& xc = m.cell_centroid[c];
+    const mesh::Vec2 p0 = m.nodes[m.cell_nodes[o]] - xc;
+    Eigen::Vector3d acc = Eigen::Vector3d::Zero();
+    for (int t = 1; t + 1 < nn; ++t) {
+      const mesh::Vec2 p1 = m.nodes[m.cell_nodes[o + t]] - xc;
+      const mesh::Vec2 p2 = m.nodes[m.cell_nodes[o + t + 1]] - xc;
+      const double a = 0.5 * ((p1 - p0)[0] * (p2 - p0)[1] - (p1 - p0)[1] * (p2 - p0)[0]);
+      const mesh::Vec2 sum = p0 + p1 + p2;
+      // int x_i x_j dA over a triangle = (A/12) (sum_k v_ki v_kj + (sum_k v_ki)(sum_k v_kj)).
+      acc[0] += a / 12.0 * (p0[0] * p0[0] + p1[0] * p1[0] + p2[0] * p2[0] + sum[0] * sum[0]);
+      acc[1] += a / 12.0 * (p0[0] * p0[1] + p1[0] * p1[1] + p2[0] * p2[1] + sum[0] * sum[1]);
+      acc[2] += a / 12.0 * (p0[1] * p0[1] + p1[1] * p1[1] + p2[1] * p2[1] + sum[1] * sum[1]);
+    }
+    out[c] = acc / m.cell_area[c];
+  }
+  return out;
+}
+
+}  // namespace
+
+void BoundaryFaceGradient::build(const mesh::Mesh2D& m) {
+  const int nn = m.n_nodes(), nif = m.n_interior_faces, nf = m.n_faces();
+  // Cells and boundary faces of every node (CSR).
+  std::vector<int> ncell_off, ncells, nface_off(nn + 1, 0), nfaces;
+  cells_of_nodes(m, ncell_off, ncells);
+  for (int f = nif; f < nf; ++f) {
+    ++nface_off[m.faces[f].n0 + 1];
+    ++nface_off[m.faces[f].n1 + 1];
+  }
+  for (int v = 0; v < nn; ++v) nface_off[v + 1] += nface_off[v];
+  nfaces.resize(nface_off[nn]);
+  std::vector<int> fill(nface_off.begin(), nface_off.end() - 1);
+  for (int f = nif; f < nf; ++f) {
+    nfaces[fill[m.faces[f].n0]++] = f;
+    nfaces[fill[m.faces[f].n1]++] = f;
+  }
+  m_offsets.assign(nf - nif + 1, 0);
+  m_index.clear();
+  std::vector<int> cells, bfaces;
+  for (int f = nif; f < nf; ++f) {
+    const int c = m.faces[f].owner;
+    cells.clear();
+    bfaces.clear();
+    for (int s = m.cell_offsets[c]; s < m.cell_offsets[c + 1]; ++s) {
+      const int v = m.cell_nodes[s];
+      cells.insert(cells.end(), ncells.begin() + ncell_off[v], ncells.begin() + ncell_off[v + 1]);
+      bfaces.insert(bfaces.end(), nfaces.begin() + nface_off[v], nfaces.begin() + nface_off[v + 1]);
+    }
+    std::sort(cells.begin(), cells.end());
+    cells.erase(std::unique(cells.begin(), cells.end()), cells.end());
+    std::sort(bfaces.begin(), bfaces.end());
+    bfaces.erase(std::unique(bfaces.begin(), bfaces.end()), bfaces.end());
+    for (int j : cells)
+      if (j != c) m_index.push_back(j);
+    for (int b : bfaces) m_index.push_back(-b - 1);
+    m_offsets[f - nif + 1] = static_cast<int>(m_index.size());
+  }
+  m_built = true;
+  update_geometry(m);
+}
+
+void BoundaryFaceGradient::update_geometry(const mesh::Mesh2D& m) {
+  if (!m_built) throw std::logic_error("BoundaryFaceGradient::update_geometry before build()");
+  const int nif = m.n_interior_faces, nb = m.n_faces() - nif;
+  const std::vector<Eigen::Vector3d> mom = cell_moments(m);
+  m_coef.assign(m_index.size(), mesh::Vec2::Zero());
+  m_ccoef.assign(m_index.size(), mesh::Vec2::Zero());
+  m_ok.assign(nb, 0);
+  m_owner_coef.assign(nb, mesh::Vec2::Zero());
+  m_self_coef.assign(nb, mesh::Vec2::Zero());
+  for (int b = 0; b < nb; ++b) {
+    const int f = nif + b;
+    const int c = m.faces[f].owner;
+    const mesh::Vec2& xc = m.cell_centroid[c];
+    const int o = m_offsets[b], K = m_offsets[b + 1] - o;
+    if (K < 5) continue;
+    Eigen::MatrixXd A(K, 5);
+    Eigen::VectorXd sw(K);
+    for (int k = 0; k < K; ++k) {
+      const int idx = m_index[o + k];
+      const mesh::Vec2 xk = idx >= 0 ? m.cell_centroid[idx] : m.face_centroid[-idx - 1];
+      const mesh::Vec2 dx = xk - xc;
+      Eigen::Vector3d mk = -mom[c];
+      if (idx >= 0) mk += mom[idx];
+      sw[k] = 1.0 / dx.norm();
+      A.row(k) << dx[0], dx[1], 0.5 * (dx[0] * dx[0] + mk[0]), dx[0] * dx[1] + mk[1],
+          0.5 * (dx[1] * dx[1] + mk[2]);
+      A.row(k) *= sw[k];
+    }
+    // Column equilibration, then a rank-revealing solve of the weighted problem.
+    Eigen::VectorXd cs(5);
+    for (int j = 0; j < 5; ++j) {
+      cs[j] = A.col(j).norm();
+      if (cs[j] > 0.0) A.col(j) /= cs[j];
+    }
+    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+    const Eigen::VectorXd& sv = svd.singularValues();
+    if (!(sv[4] > 1e-8 * sv[0])) continue;
+    // P = V S^-1 U^T (5 x K), then undo the column scaling.
+    Eigen::MatrixXd P = svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+    for (int j = 0; j < 5; ++j) P.row(j) /= cs[j];
+    const mesh::Vec2 r = m.face_centroid[f] - xc;
+    for (int k = 0; k < K; ++k) {
+      const Eigen::Matrix<double, 5, 1> pk = P.col(k) * sw[k];
+      m_coef[o + k] =
+          mesh::Vec2(pk[0] + pk[2] * r[0] + pk[3] * r[1], pk[1] + pk[3] * r[0] + pk[4] * r[1]);
+      m_ccoef[o + k] = mesh::Vec2(pk[0], pk[1]);
+      m_owner_coef[b] -= m_coef[o + k];
+      if (m_index[o + k] == -f - 1) m_self_coef[b] = m_coef[o + k];
+    }
+    m_ok[b] = 1;
+  }
+}
+
+int BoundaryFaceGradient::n_unavailable() const {
+  return static_cast<int>(std::count(m_ok.begin(), m_ok.end(), 0));
+}
+
+void BoundaryFaceGradient::face_gradient(const mesh::Mesh2D& m, int f, int K, const double* qc,
+                                         const double* qb, mesh::Vec2* g) const {
+  const int nif = m.n_interior_faces, b = f - nif;
+  for (int k = 0; k < K; ++k) g[k].setZero();
+  if (!m_ok[b]) return;
+  const double* q0 = qc + static_cast<std::size_t>(m.faces[f].owner) * K;
+  for (int s = m_offsets[b]; s < m_offsets[b + 1]; ++s) {
+    const int idx = m_index[s];
+    const double* qn = idx >= 0 ? qc + static_cast<std::size_t>(idx) * K
+                                : qb + static_cast<std::size_t>(-idx - 1 - nif) * K;
+    const mesh::Vec2& a = m_coef[s];
+    for (int k = 0; k < K; ++k) g[k] += a * (qn[k] - q0[k]);
+  }
+}
+
+void BoundaryFaceGradient::compute(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
+                                   mesh::Vec2* out) const {
+  const int nif = m.n_interior_faces, nb = m.n_faces() - nif;
+#pragma omp parallel for schedule(static)
+  for (int b = 0; b < nb; ++b)
+    face_gradient(m, nif + b, K, qc, qb, out + static_cast<std::size_t>(b) * K);
+}
+
+}  // namespace flow
+
+namespace flow {
+void BoundaryFaceGradient::owner_gradients(const mesh::Mesh2D& m, int K, const double* qc,
+                                           const double* qb, mesh::Vec2* grad) const {
+  const int nif = m.n_interior_faces, nb = m.n_faces() - nif;
+  for (int b = 0; b < nb; ++b) {
+    if (!m_ok[b]) continue;
+    const int c = m.faces[nif + b].owner;
+    const double* q0 = qc + static_cast<std::size_t>(c) * K;
+    mesh::Vec2* g = grad + static_cast<std::size_t>(c) * K;
+    for (int k = 0; k < K; ++k) g[k].setZero();
+    for (int s = m_offsets[b]; s < m_offsets[b + 1]; ++s) {
+      const int idx = m_index[s];
+      const double* qn = idx >= 0 ? qc + static_cast<std::size_t>(idx) * K
+                                  : qb + static_cast<std::size_t>(-idx - 1 - nif) * K;
+      for (int k = 0; k < K; ++k) g[k] += m_ccoef[s] * (qn[k] - q0[k]);
+    }
+  }
+}
 }  // namespace flow

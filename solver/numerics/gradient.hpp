@@ -92,4 +92,55 @@ class LeastSquaresGradient {
   bool m_built = false;
 };
 
+/// Second-order gradients at the centroids of boundary faces (`numerics.boundary_gradient =
+/// "quadratic"`), for the viscous flux there. The default face gradient of a boundary face is the
+/// owner's cell gradient with its component along d = x_f - x_c replaced by (q_b - q_c)/|d|: that
+/// difference is centred half-way between centroid and face, so the face gradient, and the
+/// viscous flux through the face, carry an O(h) error, and the boundary cells an O(1) truncation
+/// error (docs/numerics-steady.md, section 10). Here the owner cell c gets a quadratic fit that
+/// is exact for quadratic fields in the finite-volume sense (k-exact, Barth AIAA 93-0668): its
+/// cell value is the cell average,
+///   q(x) = qbar_c + g.(x - x_c) + (1/2) (x - x_c)^T H (x - x_c) - (1/2) H : M_c,
+/// fitted by weighted least squares (weights 1/|x_k - x_c|^2) to the averages of every cell
+/// sharing a node with c, q_j - qbar_c = g.dx_j + (1/2) H : (dx_j dx_j^T + M_j - M_c), and to the
+/// point values at the centroids of every boundary face with a node on c (M = second moment of a
+/// cell about its centroid per unit area). The face gradient g + H (x_f - x_c) is then exact for
+/// quadratics and second-order accurate. It is linear in the data, so it is stored as one
+/// coefficient vector per stencil entry: grad_f = sum_k a_k (q_k - qbar_c). A face whose fit is
+/// rank-deficient (fewer than 5 independent data) keeps the two-point form (available() false).
+class BoundaryFaceGradient {
+ public:
+  /// Stencils and coefficients of every boundary face of `m`.
+  void build(const mesh::Mesh2D& m);
+  /// Coefficients after the nodes moved (same topology).
+  void update_geometry(const mesh::Mesh2D& m);
+  /// Whether boundary face b (= face n_interior_faces + b) has the quadratic gradient.
+  bool available(int b) const { return m_ok[b] != 0; }
+  /// Number of boundary faces without it (rank-deficient fits).
+  int n_unavailable() const;
+  /// Gradients of K fields at the centroid of boundary face f into g[0..K) (same value layout as
+  /// LeastSquaresGradient::compute: qc cell-major, qb per boundary face). Zero when !available.
+  void face_gradient(const mesh::Mesh2D& m, int f, int K, const double* qc, const double* qb,
+                     mesh::Vec2* g) const;
+  /// face_gradient() for every boundary face: out has n_boundary_faces*K entries.
+  void compute(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
+               mesh::Vec2* out) const;
+  /// d grad_f / d q_c (the owner's value: minus the sum of the coefficients) and
+  /// d grad_f / d q_b (the face's own boundary value), for the preconditioner's linearisation.
+  const mesh::Vec2& owner_coefficient(int b) const { return m_owner_coef[b]; }
+  const mesh::Vec2& self_coefficient(int b) const { return m_self_coef[b]; }
+  /// Overwrites the cell gradients of the owners of boundary faces with the fit's centroid value.
+  void owner_gradients(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
+                       mesh::Vec2* grad) const;
+
+ private:
+  std::vector<int> m_offsets;  ///< per boundary face: [m_offsets[b], m_offsets[b+1])
+  std::vector<int> m_index;    ///< >= 0: cell; < 0: boundary face -(index)-1 (face number)
+  std::vector<mesh::Vec2> m_coef;
+  std::vector<mesh::Vec2> m_ccoef;
+  std::vector<mesh::Vec2> m_owner_coef, m_self_coef;
+  std::vector<char> m_ok;
+  bool m_built = false;
+};
+
 }  // namespace flow

@@ -26,7 +26,8 @@ std::string case_file(const std::string& name) {
 }  // namespace
 
 TEST(MmsCase, CaseFilesParseAndWrongParametersAreRejectedByKey) {
-  for (const char* n : {"mms_euler", "mms_laminar", "mms_rans_sa"}) {
+  for (const char* n : {"mms_euler", "mms_laminar", "mms_rans_sa", "mms_laminar_quadratic",
+                        "mms_rans_sa_quadratic"}) {
     const verify::MmsCase c = verify::load_mms_case(case_file(n));
     EXPECT_EQ(c.name, n);
     EXPECT_GE(c.steady.orders, 10.0) << n << ": the study converges 10+ orders";
@@ -94,7 +95,7 @@ struct OrderCase {
   std::string family;
   std::vector<int> levels;
   /// Variables held to a lower regression floor instead of the issue target (see the
-  /// DISABLED_ test below for the target and the diagnosis).
+  /// QuadraticBoundary cases below for the diagnosis).
   std::vector<std::string> below_target = {};
 };
 
@@ -156,8 +157,9 @@ const std::vector<int> kCoarse{8, 16, 32};
 // test_entropy_stability.cpp) the L2 orders on 32 -> 64 are u 1.80 on quads, u 1.755 and p 1.755
 // on triangles, u 1.746 on perturbed mixed, the others 1.84-1.94; with the face stencil they were
 // 1.81-2.03 on the coarse levels. Those variables are held to the 1.7 floor.
-// rans_sa: rho and p below target (see the DISABLED_ test; face stencil numbers there); with the
-// vertex stencil on the coarse levels rho 1.89 / 1.98 / 1.89 and p 1.80 / 1.79 / 1.78.
+// rans_sa: rho and p below target with the default boundary closure (see QuadraticBoundary
+// below); with the vertex stencil on the coarse levels rho 1.89 / 1.98 / 1.89 and p 1.80 / 1.79
+// / 1.78.
 INSTANTIATE_TEST_SUITE_P(
     Coarse, MmsOrder,
     ::testing::Values(OrderCase{"mms_euler", "quads", kCoarse},
@@ -173,21 +175,24 @@ INSTANTIATE_TEST_SUITE_P(
       return i.param.file.substr(4) + "_" + i.param.family;
     });
 
-// Issue target for the RANS-SA mean flow, not met yet (rho, p at 1.73-1.80 on quads):
-//   L2 order of p on quads 8->16->32->64->128: 1.90, 1.80, 1.75, 1.73 (rho 1.96, 1.84, 1.79, 1.78)
-//   the same orders over the interior cells only (>= 1/8 from the sides): 1.80, 1.77 on 32, 64,
-//   so it is not a boundary closure; u, v, nu_tilde are at 1.9-2.2 and Euler / laminar NS pass
-//   on the same meshes. The entropy fix (0 vs 0.05) changes nothing. Suspect: a term of the
-//   RANS-SA mean-flow discretisation that is only first-order consistent (candidates in
-//   solver/numerics/finite_volume.cpp: the eddy viscosity / Sutherland mu of the viscous face
-//   state, the turbulent heat flux mu_t/Pr_t). Enable when fixed.
-TEST(MmsOrderSa, DISABLED_DensityAndPressureReachTheIssueTargetOnQuads) {
-  verify::use_one_thread();
-  const verify::MmsCase c = verify::load_mms_case(case_file("mms_rans_sa"));
-  const std::vector<verify::MmsLevel> lv = run_levels(c, verify::mms_family("quads"), {16, 32, 64});
-  EXPECT_GE(finest_order(lv, 0), 1.8) << "rho";
-  EXPECT_GE(finest_order(lv, 3), 1.8) << "p";
-}
+// The RANS-SA mean-flow shortfall of the default scheme is its boundary closure
+// (docs/numerics-steady.md, section 10). With the default two-point boundary-face gradient the L2
+// order of p on quads is 1.70 on 32 -> 64 and 64 -> 128 and 1.74 on 128 -> 256 (rho 1.78,
+// 1.74, 1.76): the boundary cells carry an O(1) truncation error, and at a cell Peclet number
+// near 1 convection carries the resulting error into the interior (the interior-only L2 has the
+// same order). With the quadratic closure (boundary_gradient = "quadratic") the mean flow is at
+// 1.82-2.13 on 64 -> 128 in all three families; the CI checks 16 -> 32 -> 64 here.
+INSTANTIATE_TEST_SUITE_P(
+    QuadraticBoundary, MmsOrder,
+    ::testing::Values(OrderCase{"mms_rans_sa_quadratic", "quads", {16, 32, 64}},
+                      OrderCase{"mms_rans_sa_quadratic", "triangles", {16, 32, 64}},
+                      OrderCase{"mms_rans_sa_quadratic", "perturbed_mixed", {16, 32, 64}},
+                      OrderCase{"mms_laminar_quadratic", "quads", {16, 32, 64}},
+                      OrderCase{"mms_laminar_quadratic", "triangles", {16, 32, 64}},
+                      OrderCase{"mms_laminar_quadratic", "perturbed_mixed", {16, 32, 64}}),
+    [](const ::testing::TestParamInfo<OrderCase>& i) {
+      return i.param.file.substr(4) + "_" + i.param.family;
+    });
 
 // Robustness finding for the steady solver (solver/time/steady.cpp): from the uniform state
 // W_e(1/2, 1/2), Euler on 16^2 triangles collapses the density of a top-boundary cell (487 at

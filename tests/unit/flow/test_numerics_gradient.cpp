@@ -24,10 +24,9 @@ struct GradCase {
   flow::GradientStencil stencil = flow::GradientStencil::vertex;
 };
 
-class LinearGradient : public ::testing::TestWithParam<GradCase> {};
-
-TEST_P(LinearGradient, ExactForLinearFields) {
-  const GradCase gc = GetParam();
+/// The 9 x 7 rectangle [-0.3, 1.7] x [0.2, 1.1] of the case's pattern, perturbation, and a
+/// geometric stretching 1.3 in y.
+mesh::Mesh2D test_rectangle(const GradCase& gc) {
   mesh::RectangleSpec spec;
   spec.x0 = -0.3;
   spec.x1 = 1.7;
@@ -38,7 +37,14 @@ TEST_P(LinearGradient, ExactForLinearFields) {
   spec.pattern = gc.pattern;
   spec.perturbation = gc.perturbation;
   spec.stretch_y = {mesh::StretchKind::geometric, 1.3};
-  const mesh::Mesh2D m = mesh::rectangle(spec);
+  return mesh::rectangle(spec);
+}
+
+class LinearGradient : public ::testing::TestWithParam<GradCase> {};
+
+TEST_P(LinearGradient, ExactForLinearFields) {
+  const GradCase gc = GetParam();
+  const mesh::Mesh2D m = test_rectangle(gc);
   flow::LeastSquaresGradient lsq;
   lsq.build(m, gc.kind, gc.stencil);
   // Two fields: q0 = 2 + 3x - 5y, q1 = -1 + 0.25x + 7y (large offsets test cancellation).
@@ -236,3 +242,115 @@ TEST(GreenGaussGradient, HybridIsGreenGaussOnQuadsAndLeastSquaresOnTriangles) {
   EXPECT_GT(green_gauss_linear_error(CellPattern::triangles, 8, 1.3, GradientKind::green_gauss),
             1e-3);
 }
+
+// ---------------------------------------------------------------------------------------------
+// Quadratic boundary-face gradients (numerics.boundary_gradient = "quadratic"): with cell
+// averages of a quadratic field in the cells and its point values at the boundary-face
+// centroids, the fit reproduces the field, so the gradient at every boundary-face centroid and
+// at the centroid of every boundary cell is exact to round-off. The two-point form the solver
+// uses by default is not (its error is O(h) there), which the second check shows.
+namespace {
+
+/// Cell average of q over a cell: fan triangles with the edge-midpoint rule (exact for
+/// quadratics).
+template <class Q>
+double cell_average(const mesh::Mesh2D& m, int c, Q&& q) {
+  const int o = m.cell_offsets[c], nn = m.cell_offsets[c + 1] - o;
+  const mesh::Vec2& p0 = m.nodes[m.cell_nodes[o]];
+  double sum = 0.0, area = 0.0;
+  for (int t = 1; t + 1 < nn; ++t) {
+    const mesh::Vec2& p1 = m.nodes[m.cell_nodes[o + t]];
+    const mesh::Vec2& p2 = m.nodes[m.cell_nodes[o + t + 1]];
+    const double a = 0.5 * ((p1 - p0)[0] * (p2 - p0)[1] - (p1 - p0)[1] * (p2 - p0)[0]);
+    sum += a / 3.0 * (q(0.5 * (p0 + p1)) + q(0.5 * (p1 + p2)) + q(0.5 * (p2 + p0)));
+    area += a;
+  }
+  return sum / area;
+}
+
+class QuadraticBoundaryGradient : public ::testing::TestWithParam<GradCase> {};
+
+TEST_P(QuadraticBoundaryGradient, ExactForQuadraticFields) {
+  const GradCase gc = GetParam();
+  const mesh::Mesh2D m = test_rectangle(gc);
+  flow::BoundaryFaceGradient bfg;
+  bfg.build(m);
+  EXPECT_EQ(bfg.n_unavailable(), 0);
+  // q0 = 2 + 3x - 5y + 1.5x^2 - 2xy + 0.7y^2, q1 = -1000 + 0.25x + 7y - 3x^2 + 4xy + 2y^2.
+  const int K = 2;
+  const double c0[6] = {2.0, 3.0, -5.0, 1.5, -2.0, 0.7};
+  const double c1[6] = {-1000.0, 0.25, 7.0, -3.0, 4.0, 2.0};
+  const auto q = [&](const double* a, const mesh::Vec2& x) {
+    return a[0] + a[1] * x[0] + a[2] * x[1] + a[3] * x[0] * x[0] + a[4] * x[0] * x[1] +
+           a[5] * x[1] * x[1];
+  };
+  const auto grad = [&](const double* a, const mesh::Vec2& x) {
+    return mesh::Vec2(a[1] + 2.0 * a[3] * x[0] + a[4] * x[1],
+                      a[2] + a[4] * x[0] + 2.0 * a[5] * x[1]);
+  };
+  const int nif = m.n_interior_faces, nb = m.n_faces() - nif;
+  std::vector<double> qc(m.n_cells() * K), qb(nb * K);
+  for (int c = 0; c < m.n_cells(); ++c) {
+    qc[c * K] = cell_average(m, c, [&](const mesh::Vec2& x) { return q(c0, x); });
+    qc[c * K + 1] = cell_average(m, c, [&](const mesh::Vec2& x) { return q(c1, x); });
+  }
+  for (int b = 0; b < nb; ++b) {
+    qb[b * K] = q(c0, m.face_centroid[nif + b]);
+    qb[b * K + 1] = q(c1, m.face_centroid[nif + b]);
+  }
+  std::vector<mesh::Vec2> gf(nb * K);
+  bfg.compute(m, K, qc.data(), qb.data(), gf.data());
+  std::vector<mesh::Vec2> gc_(m.n_cells() * K, mesh::Vec2::Zero());
+  bfg.owner_gradients(m, K, qc.data(), qb.data(), gc_.data());
+  double two_point_err = 0.0;
+  for (int b = 0; b < nb; ++b) {
+    const int f = nif + b, c = m.faces[f].owner;
+    const mesh::Vec2& xf = m.face_centroid[f];
+    const mesh::Vec2& xc = m.cell_centroid[c];
+    // Field scales 10 and 1e3 (q1's offset): 1e-9 and 1e-7 allow round-off of the 5x5 fit.
+    EXPECT_LT((gf[b * K] - grad(c0, xf)).norm(), 1e-9) << "face " << f;
+    EXPECT_LT((gf[b * K + 1] - grad(c1, xf)).norm(), 1e-7) << "face " << f;
+    EXPECT_LT((gc_[c * K] - grad(c0, xc)).norm(), 1e-9) << "cell " << c;
+    EXPECT_LT((gc_[c * K + 1] - grad(c1, xc)).norm(), 1e-7) << "cell " << c;
+    // The default two-point face gradient with the exact centroid gradient: still inexact.
+    const mesh::Vec2 d = xf - xc, e = d.normalized();
+    const mesh::Vec2 g0 = grad(c0, xc);
+    const mesh::Vec2 tp = g0 + ((qb[b * K] - qc[c * K]) / d.norm() - g0.dot(e)) * e;
+    two_point_err = std::max(two_point_err, (tp - grad(c0, xf)).norm());
+  }
+  EXPECT_GT(two_point_err, 1e-2);
+}
+
+INSTANTIATE_TEST_SUITE_P(
+    Meshes, QuadraticBoundaryGradient,
+    ::testing::Values(
+        GradCase{CellPattern::triangles, 0.0, flow::GradientKind::weighted_least_squares},
+        GradCase{CellPattern::quads, 0.0, flow::GradientKind::weighted_least_squares},
+        GradCase{CellPattern::mixed, 0.25, flow::GradientKind::weighted_least_squares},
+        GradCase{CellPattern::triangles, 0.25, flow::GradientKind::weighted_least_squares},
+        GradCase{CellPattern::quads, 0.25, flow::GradientKind::weighted_least_squares}));
+
+TEST(QuadraticBoundaryGradient, FollowsTheNodesAfterUpdateGeometry) {
+  mesh::RectangleSpec spec;
+  spec.nx = 6;
+  spec.ny = 5;
+  spec.pattern = CellPattern::mixed;
+  mesh::Mesh2D m = mesh::rectangle(spec);
+  flow::BoundaryFaceGradient bfg;
+  bfg.build(m);
+  // Shear the nodes and rebuild the geometry; the fit must follow (exact for q = x^2 + y^2).
+  for (auto& p : m.nodes) p = mesh::Vec2(p[0] + 0.3 * p[1] * p[1], 1.2 * p[1]);
+  m.update_geometry();
+  bfg.update_geometry(m);
+  const int K = 1, nif = m.n_interior_faces, nb = m.n_faces() - nif;
+  const auto q = [](const mesh::Vec2& x) { return x.squaredNorm(); };
+  std::vector<double> qc(m.n_cells()), qb(nb);
+  for (int c = 0; c < m.n_cells(); ++c) qc[c] = cell_average(m, c, q);
+  for (int b = 0; b < nb; ++b) qb[b] = q(m.face_centroid[nif + b]);
+  std::vector<mesh::Vec2> gf(nb);
+  bfg.compute(m, K, qc.data(), qb.data(), gf.data());
+  for (int b = 0; b < nb; ++b)
+    EXPECT_LT((gf[b] - 2.0 * m.face_centroid[nif + b]).norm(), 1e-10) << "face " << nif + b;
+}
+
+}  // namespace

@@ -383,7 +383,11 @@ INSTANTIATE_TEST_SUITE_P(
                              "gradient_stencil = \"face\"\nsa_convection = \"first\"", "", false},
                       JvCase{"rans_sa", kBcsA, "low_mach_fix = \"rieper\"", "", false},
                       JvCase{"rans_sa", kBcsB, "", "ft2 = true\nviscosity = \"constant\"", false},
-                      JvCase{"rans_sa", kBcsA, "", "", true}));
+                      JvCase{"rans_sa", kBcsA, "", "", true},
+                      JvCase{"laminar", kBcsA, "boundary_gradient = \"quadratic\"", "", false},
+                      JvCase{"rans_sa", kBcsB, "boundary_gradient = \"quadratic\"", "", false},
+                      JvCase{"rans_sa", kBcsPv, "boundary_gradient = \"quadratic\"", "", true},
+                      JvCase{"euler", kBcsA, "boundary_gradient = \"quadratic\"", "", false}));
 
 TEST(ExactJacobianVectorLimiter, IsNotOfferedWithTheLimiter) {
   mesh::RectangleSpec spec;
