@@ -22,6 +22,10 @@ class WallBc : public BoundaryConditionT<WallBc> {
   bool is_wall() const override { return true; }
   bool adiabatic() const override { return true; }
   bool has_viscous_flux() const override { return !m_slip; }
+  /// No-slip: the velocity (the wall's) and nu_tilde = 0; rho, p and T are extrapolated.
+  std::uint32_t data_fields(int nv) const override {
+    return m_slip ? 0u : (1u << 1) | (1u << 2) | (nv == 5 ? 1u << 4 : 0u);
+  }
 
   template <class S, int NV>
   State<S, NV> state_t(const BoundaryFace& f, const State<S, NV>& Ui) const {
@@ -128,6 +132,7 @@ class DirichletBc : public BoundaryConditionT<DirichletBc> {
   BoundaryFlux flux_kind() const override { return BoundaryFlux::riemann; }
   void set_exact_state(ExactState w) override { m_exact = std::move(w); }
   bool ready() const override { return static_cast<bool>(m_exact); }
+  std::uint32_t data_fields(int nv) const override { return (1u << (nv + 1)) - 1u; }
 
   template <class S, int NV>
   State<S, NV> state_t(const BoundaryFace& f, const State<S, NV>& /*Ui*/) const {

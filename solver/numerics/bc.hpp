@@ -17,6 +17,7 @@
 /// u_b = u_i - (u_i.n - v_g.n) n. One code path for every wall tag (airfoil, channel walls).
 /// The dirichlet condition takes an exact primitive state W(x, y) from code (manufactured
 /// solutions). Jacobians dU_b/dU_i come from evaluating the same templated state with duals.
+#include <cstdint>
 #include <functional>
 #include <map>
 #include <memory>
@@ -60,6 +61,10 @@ class BoundaryCondition {
   /// True when U_b is a ghost (mirror) state: the face value for gradients is then the
   /// average of the interior and ghost primitive states.
   virtual bool ghost() const { return false; }
+  /// Which gradient fields (bit k of rho, u, v, p[, nu_tilde], T: k = 0..nv) the boundary value
+  /// fixes as data rather than extrapolating from the cell (numerics.boundary_gradient =
+  /// "quadratic" fits only those to it). Default: none.
+  virtual std::uint32_t data_fields(int /*nv*/) const { return 0u; }
 
   /// Boundary state U_b from the interior state U_i (conservative), for the scalar types used
   /// by the residual (double) and by the Jacobian (Dual<n_var>).

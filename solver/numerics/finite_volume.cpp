@@ -194,7 +194,9 @@ FiniteVolume::FiniteVolume(const mesh::Mesh2D& mesh, FlowConfig flow, NumericsCo
   m_lsq.build(m_mesh, m_num.gradient, m_num.gradient_stencil);  // stencil and coefficients
   m_quadratic_bgrad = m_num.boundary_gradient == BoundaryGradient::quadratic;
   if (m_quadratic_bgrad) {
-    m_bfg.build(m_mesh);
+    std::vector<std::uint32_t> data(m_mesh.n_tags());
+    for (int t = 0; t < m_mesh.n_tags(); ++t) data[t] = m_bcs[t]->data_fields(m_nv);
+    m_bfg.build(m_mesh, m_ng, data);
     m_bgrad.resize(static_cast<std::size_t>(nb) * m_ng);
   }
   update_geometry();
@@ -742,10 +744,12 @@ void FiniteVolume::jacobian_t(const double* U, linalg::BlockSparseMatrix& J) {
         m_bcs[fc.tag]->state(bf, u, ub);
         const auto qc = gradient_variables_t<D, NV>(to_primitive<D, NV>(u, m_gas), m_gas);
         const auto qb = gradient_variables_t<D, NV>(to_primitive<D, NV>(ub, m_gas), m_gas);
-        const Vec2& ac = m_bfg.owner_coefficient(bi);
-        const Vec2& ab = m_bfg.self_coefficient(bi);
+        const int field[4] = {1, 2, NV, 4};
         DualGradients<D> frozen, lin;
         for (int j = 0; j < 4; ++j) {
+          if (j == 3 && NV != 5) break;
+          const Vec2& ac = m_bfg.owner_coefficient(bi, field[j]);
+          const Vec2 ab = m_bfg.self_coefficient(bi, field[j]);
           const D dqc = qc[j] - qc[j].v, dqb = qb[j] - qb[j].v;
           for (int i = 0; i < 2; ++i) {
             frozen(i, j) = D(gf(i, j));

@@ -3,6 +3,7 @@
 #include <Eigen/Dense>
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -180,7 +181,11 @@ std::vector<Eigen::Vector3d> cell_moments(const mesh::Mesh2D& m) {
 
 }  // namespace
 
-void BoundaryFaceGradient::build(const mesh::Mesh2D& m) {
+void BoundaryFaceGradient::build(const mesh::Mesh2D& m, int n_fields,
+                                 const std::vector<std::uint32_t>& tag_data) {
+  if (n_fields < 1 || n_fields > 32)
+    throw std::invalid_argument("BoundaryFaceGradient::build: n_fields must be in [1, 32]");
+  m_all_fields = n_fields == 32 ? ~0u : (1u << n_fields) - 1u;
   const int nn = m.n_nodes(), nif = m.n_interior_faces, nf = m.n_faces();
   // Cells and boundary faces of every node (CSR).
   std::vector<int> ncell_off, ncells, nface_off(nn + 1, 0), nfaces;
@@ -198,7 +203,9 @@ void BoundaryFaceGradient::build(const mesh::Mesh2D& m) {
   }
   m_offsets.assign(nf - nif + 1, 0);
   m_index.clear();
-  std::vector<int> cells, bfaces;
+  m_ring.clear();
+  m_data_mask.clear();
+  std::vector<int> cells, bfaces, outer;
   for (int f = nif; f < nf; ++f) {
     const int c = m.faces[f].owner;
     cells.clear();
@@ -213,63 +220,117 @@ void BoundaryFaceGradient::build(const mesh::Mesh2D& m) {
     std::sort(bfaces.begin(), bfaces.end());
     bfaces.erase(std::unique(bfaces.begin(), bfaces.end()), bfaces.end());
     for (int j : cells)
-      if (j != c) m_index.push_back(j);
-    for (int b : bfaces) m_index.push_back(-b - 1);
+      if (j != c) {
+        m_index.push_back(j);
+        m_ring.push_back(0);
+      }
+    std::uint32_t data = ~0u;
+    for (int b : bfaces) {
+      m_index.push_back(-b - 1);
+      m_ring.push_back(1);
+      const int t = m.faces[b].tag;
+      if (!tag_data.empty()) data &= t < static_cast<int>(tag_data.size()) ? tag_data[t] : 0u;
+    }
+    m_data_mask.push_back(data);
+    if ((data & m_all_fields) != m_all_fields) {
+      // The cells-only fit needs a second ring: one layer of cells beside a boundary cell does
+      // not separate the normal gradient from the normal curvature.
+      outer.clear();
+      for (int j : cells)
+        for (int s = m.cell_offsets[j]; s < m.cell_offsets[j + 1]; ++s) {
+          const int v = m.cell_nodes[s];
+          outer.insert(outer.end(), ncells.begin() + ncell_off[v],
+                       ncells.begin() + ncell_off[v + 1]);
+        }
+      std::sort(outer.begin(), outer.end());
+      outer.erase(std::unique(outer.begin(), outer.end()), outer.end());
+      for (int j : outer)
+        if (!std::binary_search(cells.begin(), cells.end(), j)) {
+          m_index.push_back(j);
+          m_ring.push_back(2);
+        }
+    }
     m_offsets[f - nif + 1] = static_cast<int>(m_index.size());
   }
   m_built = true;
   update_geometry(m);
 }
 
+bool BoundaryFaceGradient::fit(const mesh::Mesh2D& m, const std::vector<Eigen::Vector3d>& mom,
+                               int b, bool with_boundary_values, mesh::Vec2* coef,
+                               mesh::Vec2* ccoef) const {
+  const int f = m.n_interior_faces + b;
+  const int c = m.faces[f].owner;
+  const mesh::Vec2& xc = m.cell_centroid[c];
+  const int o = m_offsets[b], n = m_offsets[b + 1] - o;
+  std::vector<int> rows;
+  for (int k = 0; k < n; ++k)
+    if (m_ring[o + k] == 0 || m_ring[o + k] == (with_boundary_values ? 1 : 2)) rows.push_back(k);
+  const int R = static_cast<int>(rows.size());
+  if (R < 5) return false;
+  Eigen::MatrixXd A(R, 5);
+  Eigen::VectorXd sw(R);
+  for (int r = 0; r < R; ++r) {
+    const int idx = m_index[o + rows[r]];
+    const mesh::Vec2 xk = idx >= 0 ? m.cell_centroid[idx] : m.face_centroid[-idx - 1];
+    const mesh::Vec2 dx = xk - xc;
+    Eigen::Vector3d mk = -mom[c];
+    if (idx >= 0) mk += mom[idx];
+    sw[r] = 1.0 / dx.norm();
+    A.row(r) << dx[0], dx[1], 0.5 * (dx[0] * dx[0] + mk[0]), dx[0] * dx[1] + mk[1],
+        0.5 * (dx[1] * dx[1] + mk[2]);
+    A.row(r) *= sw[r];
+  }
+  // Column equilibration, then a rank-revealing solve of the weighted problem.
+  Eigen::VectorXd cs(5);
+  for (int j = 0; j < 5; ++j) {
+    cs[j] = A.col(j).norm();
+    if (cs[j] > 0.0) A.col(j) /= cs[j];
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
+  const Eigen::VectorXd& sv = svd.singularValues();
+  if (!(sv[4] > 1e-8 * sv[0])) return false;
+  // P = V S^-1 U^T (5 x R), then undo the column scaling.
+  Eigen::MatrixXd P = svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
+  for (int j = 0; j < 5; ++j) P.row(j) /= cs[j];
+  const mesh::Vec2 rf = m.face_centroid[f] - xc;
+  for (int k = 0; k < n; ++k) coef[k] = ccoef[k] = mesh::Vec2::Zero();
+  for (int r = 0; r < R; ++r) {
+    const Eigen::Matrix<double, 5, 1> pk = P.col(r) * sw[r];
+    coef[rows[r]] =
+        mesh::Vec2(pk[0] + pk[2] * rf[0] + pk[3] * rf[1], pk[1] + pk[3] * rf[0] + pk[4] * rf[1]);
+    ccoef[rows[r]] = mesh::Vec2(pk[0], pk[1]);
+  }
+  return true;
+}
+
 void BoundaryFaceGradient::update_geometry(const mesh::Mesh2D& m) {
   if (!m_built) throw std::logic_error("BoundaryFaceGradient::update_geometry before build()");
   const int nif = m.n_interior_faces, nb = m.n_faces() - nif;
   const std::vector<Eigen::Vector3d> mom = cell_moments(m);
-  m_coef.assign(m_index.size(), mesh::Vec2::Zero());
-  m_ccoef.assign(m_index.size(), mesh::Vec2::Zero());
-  m_ok.assign(nb, 0);
-  m_owner_coef.assign(nb, mesh::Vec2::Zero());
+  for (int s = 0; s < 2; ++s) {
+    m_coef[s].assign(m_index.size(), mesh::Vec2::Zero());
+    m_ccoef[s].assign(m_index.size(), mesh::Vec2::Zero());
+    m_owner_coef[s].assign(nb, mesh::Vec2::Zero());
+  }
   m_self_coef.assign(nb, mesh::Vec2::Zero());
+  m_ok.assign(nb, 0);
+  m_use_data.assign(nb, 0u);
   for (int b = 0; b < nb; ++b) {
-    const int f = nif + b;
-    const int c = m.faces[f].owner;
-    const mesh::Vec2& xc = m.cell_centroid[c];
-    const int o = m_offsets[b], K = m_offsets[b + 1] - o;
-    if (K < 5) continue;
-    Eigen::MatrixXd A(K, 5);
-    Eigen::VectorXd sw(K);
-    for (int k = 0; k < K; ++k) {
-      const int idx = m_index[o + k];
-      const mesh::Vec2 xk = idx >= 0 ? m.cell_centroid[idx] : m.face_centroid[-idx - 1];
-      const mesh::Vec2 dx = xk - xc;
-      Eigen::Vector3d mk = -mom[c];
-      if (idx >= 0) mk += mom[idx];
-      sw[k] = 1.0 / dx.norm();
-      A.row(k) << dx[0], dx[1], 0.5 * (dx[0] * dx[0] + mk[0]), dx[0] * dx[1] + mk[1],
-          0.5 * (dx[1] * dx[1] + mk[2]);
-      A.row(k) *= sw[k];
-    }
-    // Column equilibration, then a rank-revealing solve of the weighted problem.
-    Eigen::VectorXd cs(5);
-    for (int j = 0; j < 5; ++j) {
-      cs[j] = A.col(j).norm();
-      if (cs[j] > 0.0) A.col(j) /= cs[j];
-    }
-    Eigen::JacobiSVD<Eigen::MatrixXd> svd(A, Eigen::ComputeThinU | Eigen::ComputeThinV);
-    const Eigen::VectorXd& sv = svd.singularValues();
-    if (!(sv[4] > 1e-8 * sv[0])) continue;
-    // P = V S^-1 U^T (5 x K), then undo the column scaling.
-    Eigen::MatrixXd P = svd.matrixV() * sv.cwiseInverse().asDiagonal() * svd.matrixU().transpose();
-    for (int j = 0; j < 5; ++j) P.row(j) /= cs[j];
-    const mesh::Vec2 r = m.face_centroid[f] - xc;
-    for (int k = 0; k < K; ++k) {
-      const Eigen::Matrix<double, 5, 1> pk = P.col(k) * sw[k];
-      m_coef[o + k] =
-          mesh::Vec2(pk[0] + pk[2] * r[0] + pk[3] * r[1], pk[1] + pk[3] * r[0] + pk[4] * r[1]);
-      m_ccoef[o + k] = mesh::Vec2(pk[0], pk[1]);
-      m_owner_coef[b] -= m_coef[o + k];
-      if (m_index[o + k] == -f - 1) m_self_coef[b] = m_coef[o + k];
-    }
+    const int f = nif + b, o = m_offsets[b];
+    const std::uint32_t data = m_data_mask[b] & m_all_fields;
+    bool ok = true;
+    bool fit_ok[2] = {false, false};
+    if (data != 0u) fit_ok[0] = fit(m, mom, b, true, &m_coef[0][o], &m_ccoef[0][o]);
+    if (data != m_all_fields) fit_ok[1] = fit(m, mom, b, false, &m_coef[1][o], &m_ccoef[1][o]);
+    if (data != 0u && !fit_ok[0]) ok = false;
+    if (data != m_all_fields && !fit_ok[1]) ok = false;
+    if (!ok) continue;
+    for (int s = 0; s < 2; ++s)
+      for (int k = o; k < m_offsets[b + 1]; ++k) m_owner_coef[s][b] -= m_coef[s][k];
+    for (int k = o; k < m_offsets[b + 1]; ++k)
+      if (m_index[k] == -f - 1) m_self_coef[b] = m_coef[0][k];
+    m_use_data[b] = data;
     m_ok[b] = 1;
   }
 }
@@ -288,8 +349,7 @@ void BoundaryFaceGradient::face_gradient(const mesh::Mesh2D& m, int f, int K, co
     const int idx = m_index[s];
     const double* qn = idx >= 0 ? qc + static_cast<std::size_t>(idx) * K
                                 : qb + static_cast<std::size_t>(-idx - 1 - nif) * K;
-    const mesh::Vec2& a = m_coef[s];
-    for (int k = 0; k < K; ++k) g[k] += a * (qn[k] - q0[k]);
+    for (int k = 0; k < K; ++k) g[k] += m_coef[set(b, k)][s] * (qn[k] - q0[k]);
   }
 }
 
@@ -317,7 +377,7 @@ void BoundaryFaceGradient::owner_gradients(const mesh::Mesh2D& m, int K, const d
       const int idx = m_index[s];
       const double* qn = idx >= 0 ? qc + static_cast<std::size_t>(idx) * K
                                   : qb + static_cast<std::size_t>(-idx - 1 - nif) * K;
-      for (int k = 0; k < K; ++k) g[k] += m_ccoef[s] * (qn[k] - q0[k]);
+      for (int k = 0; k < K; ++k) g[k] += m_ccoef[set(b, k)][s] * (qn[k] - q0[k]);
     }
   }
 }

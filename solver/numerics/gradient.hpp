@@ -19,6 +19,8 @@
 /// Re > 0, localized at single cells, and a density hole grows there until the run fails (found
 /// at cell 6291 of the level-0 bleed mesh, growth x2.3 per 5 steps). With the vertex stencil
 /// that operator has no such eigenvalue (tests/verification/test_entropy_stability.cpp).
+#include <Eigen/Core>
+#include <cstdint>
 #include <vector>
 
 #include "mesh/mesh2d.hpp"
@@ -104,20 +106,30 @@ class LeastSquaresGradient {
 /// fitted by weighted least squares (weights 1/|x_k - x_c|^2) to the averages of every cell
 /// sharing a node with c, q_j - qbar_c = g.dx_j + (1/2) H : (dx_j dx_j^T + M_j - M_c), and to the
 /// point values at the centroids of every boundary face with a node on c (M = second moment of a
-/// cell about its centroid per unit area). The face gradient g + H (x_f - x_c) is then exact for
-/// quadratics and second-order accurate. It is linear in the data, so it is stored as one
-/// coefficient vector per stencil entry: grad_f = sum_k a_k (q_k - qbar_c). A face whose fit is
-/// rank-deficient (fewer than 5 independent data) keeps the two-point form (available() false).
+/// cell about its centroid per unit area). A field whose boundary values are not data (build())
+/// is fitted to the cells alone, those sharing a node with c and the next ring. The face
+/// gradient g + H (x_f - x_c) is then exact for quadratics and second-order accurate. It is
+/// linear in the data, so it is stored as one coefficient vector per stencil entry:
+/// grad_f = sum_k a_k (q_k - qbar_c). A face whose fit is rank-deficient (fewer than 5
+/// independent data) keeps the two-point form (available() false).
 class BoundaryFaceGradient {
  public:
-  /// Stencils and coefficients of every boundary face of `m`.
-  void build(const mesh::Mesh2D& m);
+  /// Stencils and coefficients of every boundary face of `m` for values of `n_fields` fields
+  /// (at most 32). `tag_data[t]` says which fields the boundary values of tag t are data for (bit
+  /// k: field k; e.g. a no-slip wall knows u and v but extrapolates rho, p and T): a field enters
+  /// the fit with the boundary values only if every boundary face of the stencil has data for it,
+  /// otherwise it takes the fit to the cell values alone. Empty `tag_data`: every value is data.
+  void build(const mesh::Mesh2D& m, int n_fields = 32,
+             const std::vector<std::uint32_t>& tag_data = {});
   /// Coefficients after the nodes moved (same topology).
   void update_geometry(const mesh::Mesh2D& m);
-  /// Whether boundary face b (= face n_interior_faces + b) has the quadratic gradient.
+  /// Whether boundary face b (= face n_interior_faces + b) has the quadratic gradient (both of
+  /// the fits it needs have 5 independent data).
   bool available(int b) const { return m_ok[b] != 0; }
   /// Number of boundary faces without it (rank-deficient fits).
   int n_unavailable() const;
+  /// Whether field k of boundary face b is fitted with the boundary values (see build()).
+  bool uses_boundary_values(int b, int k) const { return set(b, k) == 0; }
   /// Gradients of K fields at the centroid of boundary face f into g[0..K) (same value layout as
   /// LeastSquaresGradient::compute: qc cell-major, qb per boundary face). Zero when !available.
   void face_gradient(const mesh::Mesh2D& m, int f, int K, const double* qc, const double* qb,
@@ -125,20 +137,35 @@ class BoundaryFaceGradient {
   /// face_gradient() for every boundary face: out has n_boundary_faces*K entries.
   void compute(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
                mesh::Vec2* out) const;
-  /// d grad_f / d q_c (the owner's value: minus the sum of the coefficients) and
+  /// d grad_f / d q_c of field k (the owner's value: minus the sum of the coefficients) and
   /// d grad_f / d q_b (the face's own boundary value), for the preconditioner's linearisation.
-  const mesh::Vec2& owner_coefficient(int b) const { return m_owner_coef[b]; }
-  const mesh::Vec2& self_coefficient(int b) const { return m_self_coef[b]; }
+  const mesh::Vec2& owner_coefficient(int b, int k) const { return m_owner_coef[set(b, k)][b]; }
+  mesh::Vec2 self_coefficient(int b, int k) const {
+    return set(b, k) == 0 ? m_self_coef[b] : mesh::Vec2::Zero();
+  }
   /// Overwrites the cell gradients of the owners of boundary faces with the fit's centroid value.
   void owner_gradients(const mesh::Mesh2D& m, int K, const double* qc, const double* qb,
                        mesh::Vec2* grad) const;
 
  private:
+  /// Coefficient set of field k at face b: 0 = with the boundary values, 1 = cells only.
+  int set(int b, int k) const { return (m_use_data[b] >> k) & 1u ? 0 : 1; }
+  /// Weighted least-squares fit at the owner of boundary face b into coef / ccoef (face and
+  /// centroid gradient coefficients per stencil entry); false when rank-deficient.
+  bool fit(const mesh::Mesh2D& m, const std::vector<Eigen::Vector3d>& moments, int b,
+           bool with_boundary_values, mesh::Vec2* coef, mesh::Vec2* ccoef) const;
   std::vector<int> m_offsets;  ///< per boundary face: [m_offsets[b], m_offsets[b+1])
   std::vector<int> m_index;    ///< >= 0: cell; < 0: boundary face -(index)-1 (face number)
-  std::vector<mesh::Vec2> m_coef;
-  std::vector<mesh::Vec2> m_ccoef;
-  std::vector<mesh::Vec2> m_owner_coef, m_self_coef;
+  /// Per entry: 0 = cell sharing a node with the owner, 1 = boundary face (the fit with the
+  /// boundary values), 2 = second-ring cell (the cells-only fit).
+  std::vector<char> m_ring;
+  std::vector<std::uint32_t> m_data_mask;  ///< per face: fields with data on all its stencil faces
+  std::vector<std::uint32_t> m_use_data;   ///< per face: fields fitted with the boundary values
+  std::uint32_t m_all_fields = ~0u;
+  std::vector<mesh::Vec2> m_coef[2];   ///< face-gradient coefficients, per set
+  std::vector<mesh::Vec2> m_ccoef[2];  ///< centroid-gradient coefficients, per set
+  std::vector<mesh::Vec2> m_owner_coef[2];
+  std::vector<mesh::Vec2> m_self_coef;
   std::vector<char> m_ok;
   bool m_built = false;
 };

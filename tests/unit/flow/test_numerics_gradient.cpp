@@ -5,6 +5,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdint>
 #include <cstdio>
 #include <set>
 #include <stdexcept>
@@ -351,6 +352,48 @@ TEST(QuadraticBoundaryGradient, FollowsTheNodesAfterUpdateGeometry) {
   bfg.compute(m, K, qc.data(), qb.data(), gf.data());
   for (int b = 0; b < nb; ++b)
     EXPECT_LT((gf[b] - 2.0 * m.face_centroid[nif + b]).norm(), 1e-10) << "face " << nif + b;
+}
+
+}  // namespace
+
+namespace {
+
+TEST(QuadraticBoundaryGradient, FieldsWithoutBoundaryDataAreFittedToTheCellsAlone) {
+  // Field 0's boundary values are data, field 1's are not (extrapolated, like rho and p at a
+  // wall): field 1's gradients must not depend on its boundary values and stay exact for
+  // quadratics (the cells-only fit takes a second ring of cells).
+  const mesh::Mesh2D m =
+      test_rectangle({CellPattern::mixed, 0.25, flow::GradientKind::weighted_least_squares});
+  flow::BoundaryFaceGradient bfg;
+  bfg.build(m, 2, std::vector<std::uint32_t>(m.n_tags(), 1u));
+  EXPECT_EQ(bfg.n_unavailable(), 0);  // with the second ring, corner cells included
+  const int K = 2, nif = m.n_interior_faces, nb = m.n_faces() - nif;
+  const auto q = [](const mesh::Vec2& x) {
+    return 1.0 + x[0] - 2.0 * x[1] + x[0] * x[1] + 3.0 * x[1] * x[1];
+  };
+  const auto grad = [](const mesh::Vec2& x) {
+    return mesh::Vec2(1.0 + x[1], -2.0 + x[0] + 6.0 * x[1]);
+  };
+  std::vector<double> qc(m.n_cells() * K), qb(nb * K);
+  for (int c = 0; c < m.n_cells(); ++c) qc[c * K] = qc[c * K + 1] = cell_average(m, c, q);
+  for (int b = 0; b < nb; ++b) qb[b * K] = qb[b * K + 1] = q(m.face_centroid[nif + b]);
+  std::vector<mesh::Vec2> g1(nb * K), g2(nb * K);
+  bfg.compute(m, K, qc.data(), qb.data(), g1.data());
+  for (int b = 0; b < nb; ++b) qb[b * K + 1] += 0.3 * std::sin(1.0 + b);  // wrong "data"
+  bfg.compute(m, K, qc.data(), qb.data(), g2.data());
+  int checked = 0;
+  for (int b = 0; b < nb; ++b) {
+    if (!bfg.available(b)) continue;
+    ++checked;
+    const mesh::Vec2 exact = grad(m.face_centroid[nif + b]);
+    EXPECT_TRUE(bfg.uses_boundary_values(b, 0));
+    EXPECT_FALSE(bfg.uses_boundary_values(b, 1));
+    EXPECT_LT((g1[b * K] - exact).norm(), 1e-9) << "face " << nif + b;
+    EXPECT_LT((g1[b * K + 1] - exact).norm(), 1e-9) << "face " << nif + b;
+    EXPECT_EQ(g2[b * K + 1], g1[b * K + 1]) << "face " << nif + b;
+    EXPECT_EQ(bfg.self_coefficient(b, 1), mesh::Vec2::Zero());
+  }
+  EXPECT_EQ(checked, nb);
 }
 
 }  // namespace
