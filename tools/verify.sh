@@ -42,13 +42,16 @@ uniform state the solver fails on 16² Euler triangles: DISABLED_ test in
 \`tests/verification/test_mms_order.cpp\`). Error of the cell values against the exact primitive state at the centroid;
 L2 = sqrt(Σ A e² / Σ A), h = sqrt(area / cells), p = ln(E_c/E_f) / ln(h_c/h_f). Cases:
 \`cases/verification/mms_*.toml\`; code: \`tests/verification/mms_study.*\`; the CI version
-(8²–32², 64² for laminar quads) is \`test_verification\` (ctest label verification). Open: RANS-SA
-ρ and p converge at 1.73–1.87 in L2, also in the interior (DISABLED_ test
-MmsOrderSa.DISABLED_DensityAndPressureReachTheIssueTargetOnQuads)."
+(8²–32², 16²–64² for laminar) is \`test_verification\` (ctest label verification). The
+\`*_quadratic\` cases are the same solutions with \`numerics.boundary_gradient = "quadratic"\`, the
+second-order boundary closure (not the default; \`docs/numerics-steady.md\` section 10): with the
+default two-point closure the RANS-SA ρ and p stay near 1.7–1.8, the boundary cells carrying an O(1)
+truncation error."
   targets=(test_verification)
   inputs=("$build/tests/test_verification" "$here"/cases/verification/mms_*.toml
     "$here/tools/verify_mms.py")
   run=(env "BLEEDFOIL_MMS_STUDY_OUT=$out/results.csv" "BLEEDFOIL_MMS_LEVELS=$levels"
+    "BLEEDFOIL_MMS_CASES=mms_euler,mms_laminar,mms_rans_sa,mms_laminar_quadratic,mms_rans_sa_quadratic"
     "$build/tests/test_verification" --gtest_filter=MmsStudy.*)
   report=(/usr/bin/python3 "$here/tools/verify_mms.py" "$out/results.csv" --out "$out/section.md"
     --figures "$out" --figure-link "verification/mms/")
