@@ -89,7 +89,8 @@ NumericsConfig parse_numerics_config(core::Section s) {
       "Gradients at boundary faces and their cells: the owner's cell gradient with its part "
       "along centroid-to-face replaced by the two-point difference (first-order at the face), or "
       "a quadratic k-exact fit at the owner cell (second-order; meets the manufactured-solution "
-      "orders but does not converge the TMR flat plate yet: docs/numerics-steady.md, section 10)");
+      "orders; the preconditioner lacks its couplings, so GMRES needs a larger budget: "
+      "docs/numerics-steady.md, section 10)");
   nc.boundary_gradient =
       bgrad == "quadratic" ? BoundaryGradient::quadratic : BoundaryGradient::two_point;
   const std::string lim = s.choice("limiter", {"none", "venkatakrishnan"}, std::string("none"),
