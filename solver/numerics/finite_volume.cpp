@@ -327,8 +327,10 @@ void FiniteVolume::prepare_gradients(const double* Ug) {
     q[NV] = temperature(w[0], w[3], m_gas);
   }
   m_lsq.compute(m_mesh, NG, m_qc.data(), m_qb.data(), m_grad.data());
-  if (m_quadratic_bgrad) m_bfg.compute(m_mesh, NG, m_qc.data(), m_qb.data(), m_bgrad.data());
-  if (m_quadratic_bgrad) m_bfg.owner_gradients(m_mesh, NG, m_qc.data(), m_qb.data(), m_grad.data());
+  if (m_quadratic_bgrad) {
+    m_bfg.compute(m_mesh, NG, m_qc.data(), m_qb.data(), m_bgrad.data());
+    m_bfg.owner_gradients(m_mesh, NG, m_qc.data(), m_qb.data(), m_grad.data());
+  }
 }
 
 template <int NV>

@@ -202,6 +202,10 @@ void BoundaryFaceGradient::build(const mesh::Mesh2D& m, int n_fields,
     nfaces[fill[m.faces[f].n1]++] = f;
   }
   m_offsets.assign(nf - nif + 1, 0);
+  m_owner_first.assign(nf - nif, 0);
+  std::vector<char> seen(m.n_cells(), 0);
+  for (int f = nif; f < nf; ++f)
+    if (!seen[m.faces[f].owner]) seen[m.faces[f].owner] = m_owner_first[f - nif] = 1;
   m_index.clear();
   m_ring.clear();
   m_data_mask.clear();
@@ -368,7 +372,7 @@ void BoundaryFaceGradient::owner_gradients(const mesh::Mesh2D& m, int K, const d
                                            const double* qb, mesh::Vec2* grad) const {
   const int nif = m.n_interior_faces, nb = m.n_faces() - nif;
   for (int b = 0; b < nb; ++b) {
-    if (!m_ok[b]) continue;
+    if (!m_ok[b] || !m_owner_first[b]) continue;
     const int c = m.faces[nif + b].owner;
     const double* q0 = qc + static_cast<std::size_t>(c) * K;
     mesh::Vec2* g = grad + static_cast<std::size_t>(c) * K;

@@ -167,6 +167,9 @@ class BoundaryFaceGradient {
   std::vector<mesh::Vec2> m_owner_coef[2];
   std::vector<mesh::Vec2> m_self_coef;
   std::vector<char> m_ok;
+  /// Per face: the first boundary face of its owner (the owner's faces share one stencil, so
+  /// owner_gradients() writes each cell once).
+  std::vector<char> m_owner_first;
   bool m_built = false;
 };
 
