@@ -2,6 +2,9 @@
 # Verification studies -> docs/verification.md.
 #   tools/verify.sh [--force] [--list] [STUDY...]      (no STUDY: all registered studies)
 #   tools/verify.sh --index    only reassemble docs/verification.md from the stored sections
+#   tools/verify.sh --report STUDY...  rerun only the report over the runs stored in
+#                              docs/verification/<study>/runs (after a study finished in parts,
+#                              by hand); the section says so, and no stamp is written
 # Each study runs on its own; a study whose stored results are current (same hash of its
 # binary, inputs and command) is skipped. Results live next to the document, in
 # docs/verification/<study>/: stamp (the hash), results, section.md (its part of the document,
@@ -43,7 +46,7 @@ uniform state the solver fails on 16² Euler triangles: DISABLED_ test in
 L2 = sqrt(Σ A e² / Σ A), h = sqrt(area / cells), p = ln(E_c/E_f) / ln(h_c/h_f). Cases:
 \`cases/verification/mms_*.toml\`; code: \`tests/verification/mms_study.*\`; the CI version
 (8²–32², 16²–64² for laminar) is \`test_verification\` (ctest label verification). The
-\`*_quadratic\` cases are the same solutions with \`numerics.boundary_gradient = "quadratic"\`, the
+\`*_quadratic\` cases are the same solutions with \`numerics.boundary_gradient = \"quadratic\"\`, the
 second-order boundary closure (not the default; \`docs/numerics-steady.md\` section 10): with the
 default two-point closure the RANS-SA ρ and p stay near 1.7–1.8, the boundary cells carrying an O(1)
 truncation error."
@@ -59,20 +62,25 @@ truncation error."
 
 study_cylinder() {
   title="Laminar cylinder at Re = 100: vortex shedding"
-  about="Laminar Navier-Stokes at M = 0.2, Re = 100 on the diameter, constant viscosity, impulsive
-start, BDF2 with the default Newton rule; far-field circle at 50 D (\`cases/verification/cylinder_re100.toml\`).
-Two meshes (levels 0 and 1 of the generator: quad layers from 0.004 D / 0.002 D, triangles
-outside) and two time steps (0.1 and 0.05 D/U), 200 time units each. Strouhal number from the
-zero crossings of CL over the last 10 periods, mean CD and the CL amplitude over the same periods
-(\`tools/verify_cylinder.py\`). Reference: Park, Kwon & Choi, KSME Int. J. 12(6):1200-1205, 1998
-(St 0.165, CD 1.33, CL amplitude 0.33); issue 4 asks for St within 2 %, CD and CL amplitude
-within 5 %."
+  about="Laminar Navier-Stokes at M = 0.2, Re = 100 on the diameter, constant viscosity, BDF2 with
+the default Newton rule; far-field circle at 50 D (\`cases/verification/cylinder_re100.toml\`).
+Three meshes of the generator (quad layers from 0.004 D, 0.002 D, 0.001 D at levels 0, 1, 2,
+triangles outside; 9,083, 35,998 and 144,230 cells) and two time steps: levels 0 and 1 start
+impulsively and run 200 time units; level 2 runs 100 time units from the final level-1 dt-0.05
+flow interpolated onto it (\`tools/cylinder_study.sh\`). Strouhal number from the zero crossings of
+CL over the last 10 periods, mean CD and the CL amplitude over the same periods
+(\`tools/verify_cylinder.py\`; level 2 counts crossings from t = 30). Judged: level 1 and level 2
+at dt = 0.05 (two meshes) and level 2 at dt = 0.1 and 0.05 (two time steps); level 0 and level 1
+at dt = 0.1 are the coarse references of the trend. Reference: Park, Kwon & Choi, KSME Int. J.
+12(6):1200-1205, 1998 (St 0.165, CD 1.33, CL amplitude 0.33); issue 4 asks for St within 2 %, CD
+and CL amplitude within 5 %."
   targets=(bleedfoil)
   inputs=("$build/bleedfoil" "$here/cases/verification/cylinder_re100.toml"
     "$here/tools/cylinder_study.sh" "$here/tools/verify_cylinder.py")
   run=(bash "$here/tools/cylinder_study.sh" "$out/runs" "$build/bleedfoil")
-  report=(/usr/bin/python3 "$here/tools/verify_cylinder.py" "$out/runs/l0-dt0.1"
-    "$out/runs/l0-dt0.05" "$out/runs/l1-dt0.1" "$out/runs/l1-dt0.05" --out "$out/section.md")
+  report=(/usr/bin/python3 "$here/tools/verify_cylinder.py" "$out/runs/l1-dt0.05"
+    "$out/runs/l2-dt0.05@30" "$out/runs/l2-dt0.1@30" --reference "$out/runs/l1-dt0.1"
+    "$out/runs/l0-dt0.1" --out "$out/section.md")
 }
 
 study_naca0012() {
@@ -136,14 +144,16 @@ reference: issue 3 asks for the values and their extrapolation."
 # --- driver -------------------------------------------------------------------------------------
 force=0
 index_only=0
+report_only=0
 selected=()
 for a in "$@"; do
   case $a in
     --force) force=1 ;;
     --list) printf '%s\n' "${studies[@]}"; exit 0 ;;
     --index) index_only=1 ;;
-    -h | --help) sed -n '2,20p' "${BASH_SOURCE[0]}"; exit 0 ;;
-    -*) echo "verify.sh: unknown option '$a' (allowed: --force, --list, --index, --help)" >&2; exit 2 ;;
+    --report) report_only=1 ;;
+    -h | --help) sed -n '2,23p' "${BASH_SOURCE[0]}"; exit 0 ;;
+    -*) echo "verify.sh: unknown option '$a' (allowed: --force, --list, --index, --report, --help)" >&2; exit 2 ;;
     *)
       if ! declare -F "study_$a" > /dev/null; then
         echo "verify.sh: unknown study '$a'; registered: ${studies[*]}" >&2
@@ -152,10 +162,14 @@ for a in "$@"; do
       selected+=("$a") ;;
   esac
 done
+if [ $report_only = 1 ] && [ ${#selected[@]} = 0 ]; then
+  echo "verify.sh: --report needs the studies to report (registered: ${studies[*]})" >&2
+  exit 2
+fi
 [ ${#selected[@]} -gt 0 ] || selected=("${studies[@]}")
 [ $index_only = 0 ] || selected=()
 
-if [ ${#selected[@]} -gt 0 ] && [ ! -f "$build/build.ninja" ]; then
+if [ ${#selected[@]} -gt 0 ] && [ $report_only = 0 ] && [ ! -f "$build/build.ninja" ]; then
   cmake -S "$here" -B "$build" -G Ninja -DCMAKE_BUILD_TYPE=Release -DBLEEDFOIL_BENCH=OFF > /dev/null
 fi
 
@@ -164,10 +178,28 @@ for s in "${selected[@]}"; do
   out=$docs/$s
   mkdir -p "$out"
   "study_$s"
-  cmake --build "$build" --target "${targets[@]}" -j2
+  [ $report_only = 1 ] || cmake --build "$build" --target "${targets[@]}" -j2
   "study_$s"  # re-evaluate now that the binaries exist (their content enters the hash)
   hash=$( (declare -f "study_$s"; printf '%s\n' "${run[*]}" "${report[*]}"; cat "${inputs[@]}") |
     sha256sum | cut -c1-16)
+  if [ $report_only = 1 ]; then
+    echo "verify.sh: reporting $s over the stored runs (no stamp)"
+    rm -f "$out/stamp"
+    rc=0
+    (cd "$here" && "${report[@]}") || rc=$?
+    {
+      printf '## %s\n\n%s\n\n' "$title" "$about"
+      printf 'Command (from the repository root):\n\n    %s\n\n' "${run[*]//$here\//}"
+      printf 'Report of %s over the runs stored in docs/verification/%s/runs, which were not\n' \
+        "$(date -u +%Y-%m-%d)" "$s"
+      printf 'made by one execution of this command (their logs say how), so not stamped; report\n'
+      printf 'exit status %d; hash of the inputs now %s.\n\n' $rc "$hash"
+      cat "$out/section.md"
+    } > "$out/section.full.md"
+    mv "$out/section.full.md" "$out/section.md"
+    [ $rc = 0 ] || status=1
+    continue
+  fi
   if [ $force = 0 ] && [ -f "$out/stamp" ] && [ "$(cat "$out/stamp")" = "$hash" ] &&
     [ -f "$out/section.md" ]; then
     echo "verify.sh: $s is current ($hash), skipped"
