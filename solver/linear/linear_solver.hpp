@@ -20,7 +20,7 @@
 namespace linalg {
 
 /// Error from a linear solver; `what()` names the solver, the call and the library status
-/// (e.g. "UMFPACK umfpack_di_numeric: UMFPACK_WARNING_singular_matrix").
+/// (e.g. "UMFPACK umfpack_dl_numeric: UMFPACK_WARNING_singular_matrix").
 class LinearSolverError : public std::runtime_error {
  public:
   using std::runtime_error::runtime_error;
@@ -98,6 +98,12 @@ class UmfpackSolver final : public LinearSolver {
   void free_numeric();
   void free_symbolic();
   CscMap m_csc;
+  /// The pattern with 64-bit indices for UMFPACK's dl interface. The di interface (32-bit
+  /// integers, also for its memory counts) failed the first factorization of the NACA 0012
+  /// 225x65 grid split twice (229,376 cells, 1.15 M unknowns) with UMFPACK_ERROR_out_of_memory
+  /// while 19 GB were free; the dl one factors it in about 8 GB.
+  std::vector<std::int64_t> m_colptr;
+  std::vector<std::int64_t> m_row;
   void* m_symbolic = nullptr;
   void* m_numeric = nullptr;
   std::vector<double> m_control;

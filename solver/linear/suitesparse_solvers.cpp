@@ -2,8 +2,8 @@
 ///
 /// Both libraries factor P A Q = L U of the scalar compressed-column form of the block
 /// matrix (CscMap: pattern computed once per analyze, values scattered per factorize).
-/// UMFPACK: umfpack_di_symbolic once, umfpack_di_numeric per refactorization,
-/// umfpack_di_solve(UMFPACK_A). KLU: klu_analyze once, klu_factor for the first
+/// UMFPACK (the dl interface, 64-bit indices): umfpack_dl_symbolic once, umfpack_dl_numeric per
+/// refactorization, umfpack_dl_solve(UMFPACK_A). KLU: klu_analyze once, klu_factor for the first
 /// factorization, klu_refactor (same pivots) afterwards, klu_solve in place.
 /// References: T. A. Davis, "Algorithm 832: UMFPACK V4.3", ACM TOMS 30(2):196-199, 2004;
 /// T. A. Davis and E. Palamadai Natarajan, "Algorithm 907: KLU", ACM TOMS 37(3), 2010.
@@ -11,11 +11,16 @@
 #include <suitesparse/umfpack.h>
 
 #include <algorithm>
+#include <cstdio>
 #include <cstring>
+#include <type_traits>
 
 #include "solver/linear/linear_solver.hpp"
 
 namespace linalg {
+
+static_assert(std::is_same_v<SuiteSparse_long, std::int64_t>,
+              "UmfpackSolver keeps its indices as std::int64_t for umfpack_dl_*");
 
 namespace {
 
@@ -111,7 +116,7 @@ std::unique_ptr<LinearSolver> make_linear_solver(const std::string& name,
 UmfpackSolver::UmfpackSolver(int refinement_steps, Ordering ordering,
                              double symmetric_pivot_tolerance)
     : m_control(UMFPACK_CONTROL, 0.0), m_info(UMFPACK_INFO, 0.0) {
-  umfpack_di_defaults(m_control.data());
+  umfpack_dl_defaults(m_control.data());
   m_control[UMFPACK_PRL] = 0;
   m_control[UMFPACK_IRSTEP] = std::max(0, refinement_steps);
   m_control[UMFPACK_ORDERING] =
@@ -131,12 +136,12 @@ UmfpackSolver::~UmfpackSolver() {
 }
 
 void UmfpackSolver::free_numeric() {
-  if (m_numeric) umfpack_di_free_numeric(&m_numeric);
+  if (m_numeric) umfpack_dl_free_numeric(&m_numeric);
   m_numeric = nullptr;
 }
 
 void UmfpackSolver::free_symbolic() {
-  if (m_symbolic) umfpack_di_free_symbolic(&m_symbolic);
+  if (m_symbolic) umfpack_dl_free_symbolic(&m_symbolic);
   m_symbolic = nullptr;
 }
 
@@ -146,12 +151,14 @@ void UmfpackSolver::analyze(const BlockSparseMatrix& A) {
   if (A.n_scalar() <= 0) fail("UMFPACK analyze", "empty matrix");
   m_csc = CscMap(A);
   m_csc.scatter(A);
-  const int status =
-      umfpack_di_symbolic(m_csc.n(), m_csc.n(), m_csc.col_ptr(), m_csc.row_index(), m_csc.values(),
+  m_colptr.assign(m_csc.col_ptr(), m_csc.col_ptr() + m_csc.n() + 1);
+  m_row.assign(m_csc.row_index(), m_csc.row_index() + m_csc.nnz());
+  const auto status =
+      umfpack_dl_symbolic(m_csc.n(), m_csc.n(), m_colptr.data(), m_row.data(), m_csc.values(),
                           &m_symbolic, m_control.data(), m_info.data());
   if (status != UMFPACK_OK) {
     m_symbolic = nullptr;
-    fail("UMFPACK umfpack_di_symbolic", umfpack_status_name(status));
+    fail("UMFPACK umfpack_dl_symbolic", umfpack_status_name(static_cast<int>(status)));
   }
   ++m_stats.n_analyses;
   m_stats.n_factorizations = 0;
@@ -191,11 +198,21 @@ void UmfpackSolver::factorize(const BlockSparseMatrix& A) {
   check_pattern(m_csc, A, "UMFPACK factorize");
   m_csc.scatter(A);
   free_numeric();
-  const int status = umfpack_di_numeric(m_csc.col_ptr(), m_csc.row_index(), m_csc.values(),
-                                        m_symbolic, &m_numeric, m_control.data(), m_info.data());
+  const auto status = umfpack_dl_numeric(m_colptr.data(), m_row.data(), m_csc.values(), m_symbolic,
+                                         &m_numeric, m_control.data(), m_info.data());
   if (status != UMFPACK_OK) {
     free_numeric();
-    fail("UMFPACK umfpack_di_numeric", umfpack_status_name(status));
+    std::string what = umfpack_status_name(static_cast<int>(status));
+    if (status == UMFPACK_ERROR_out_of_memory) {
+      char buf[200];
+      std::snprintf(buf, sizeof buf,
+                    " (the analysis estimated a peak of %.1f GB for %d unknowns; use "
+                    "linear_solver = \"schwarz\" with more schwarz_parts, or \"ilu0\")",
+                    m_info[UMFPACK_PEAK_MEMORY_ESTIMATE] * m_info[UMFPACK_SIZE_OF_UNIT] / 1e9,
+                    m_csc.n());
+      what += buf;
+    }
+    fail("UMFPACK umfpack_dl_numeric", what);
   }
   m_stats.nnz_factors = m_info[UMFPACK_LNZ] + m_info[UMFPACK_UNZ];
   m_stats.offdiag_pivots = m_info[UMFPACK_NOFF_DIAG];
@@ -204,9 +221,10 @@ void UmfpackSolver::factorize(const BlockSparseMatrix& A) {
 
 void UmfpackSolver::solve(const double* b, double* x) {
   if (!m_numeric) fail("UMFPACK solve", "solve() called before a successful factorize()");
-  const int status = umfpack_di_solve(UMFPACK_A, m_csc.col_ptr(), m_csc.row_index(), m_csc.values(),
-                                      x, b, m_numeric, m_control.data(), m_info.data());
-  if (status != UMFPACK_OK) fail("UMFPACK umfpack_di_solve", umfpack_status_name(status));
+  const auto status = umfpack_dl_solve(UMFPACK_A, m_colptr.data(), m_row.data(), m_csc.values(), x,
+                                       b, m_numeric, m_control.data(), m_info.data());
+  if (status != UMFPACK_OK)
+    fail("UMFPACK umfpack_dl_solve", umfpack_status_name(static_cast<int>(status)));
 }
 
 // --- KLU -------------------------------------------------------------------------------------
