@@ -33,19 +33,26 @@ TOL = {"St": 0.02, "CD": 0.05, "CL_amp": 0.05}
 def analyse(spec, periods):
     run, _, settle = spec.partition("@")
     try:
+        t_settle = float(settle) if settle else None
+    except ValueError:
+        return dict(run=run, t_end=float("nan"),
+                    error=f"settle time '{settle}' of '{spec}' is not a number (RUN@T, T in "
+                    "time units)")
+    try:
         rows = list(csv.DictReader(open(f"{run}/history.csv")))
     except OSError as e:
         return dict(run=run, t_end=float("nan"), error=f"no history: {e.strerror} ({run}/history.csv)")
     t = np.array([float(r["Cur_Time"]) for r in rows])
     cl = np.array([float(r["CL"]) for r in rows])
     cd = np.array([float(r["CD"]) for r in rows])
-    half = int(np.searchsorted(t, float(settle))) if settle else len(t) // 2
-    c = cl - cl[half:].mean()
+    start = len(t) // 2 if t_settle is None else int(np.searchsorted(t, t_settle))
+    c = cl - cl[start:].mean()
     up = [t[i] - c[i] * (t[i + 1] - t[i]) / (c[i + 1] - c[i])
-          for i in range(half, len(t) - 1) if c[i] < 0.0 <= c[i + 1]]
+          for i in range(start, len(t) - 1) if c[i] < 0.0 <= c[i + 1]]
     if len(up) < periods + 1:
+        where = "in the second half of the run" if t_settle is None else f"after t = {t_settle:g}"
         return dict(run=run, t_end=t[-1], error=f"only {max(len(up) - 1, 0)} complete periods "
-                    f"in the second half of the run (need {periods})")
+                    f"{where} (need {periods})")
     t0, t1 = up[-periods - 1], up[-1]
     T = (t1 - t0) / periods
     w = (t >= t0) & (t <= t1)

@@ -54,6 +54,11 @@ if out=$($py "$tool" "$tmp/exact" "$tmp/low"); then
   echo "FAIL: a judged run 9 % off in St passed"; exit 1
 fi
 echo "$out" | grep -qF "Every judged run within and saturated: no." || { echo "FAIL: verdict"; exit 1; }
+# A settle time too late for 10 periods says so; one that is not a number is an error row.
+if out=$($py "$tool" "$tmp/late@60"); then echo "FAIL: 40 units after the settle time passed"; exit 1; fi
+expect late "only 6 complete periods after t = 60 (need 10)"
+if out=$($py "$tool" "$tmp/late@x"); then echo "FAIL: a settle time 'x' passed"; exit 1; fi
+expect late "settle time 'x' of"
 # A missing run is an error row naming the file.
 if out=$($py "$tool" "$tmp/missing"); then echo "FAIL: a missing run passed"; exit 1; fi
 expect missing "missing/history.csv"
