@@ -98,6 +98,29 @@ inline State<S, NV> to_conservative(const State<S, NV>& W, const Gas& g) {
   return U;
 }
 
+/// Chain rule from primitive to conservative variables: given J_W = dF/dW at the state with
+/// primitive W, returns dF/dU = J_W dW/dU, with (rho, u, v, p, nt) = W(U):
+///   du/dU = (-u/rho, 1/rho, 0, 0[, 0]),   dv/dU = (-v/rho, 0, 1/rho, 0[, 0]),
+///   dp/dU = (gamma - 1)(|u|^2/2, -u, -v, 1[, 0]),   dnt/dU = (-nt/rho, 0, 0, 0, 1/rho).
+/// Used by the hand-assembled flux Jacobians (inviscid.hpp, viscous.hpp).
+template <int NV>
+inline Mat<NV> primitive_to_conservative_chain(const Mat<NV>& JW, const Vec<NV>& W, const Gas& g) {
+  const double gm1 = g.gamma - 1.0;
+  const double inv_rho = 1.0 / W[0];
+  const double u = W[1], v = W[2];
+  Mat<NV> JU;
+  JU.col(0) = JW.col(0) - (u * inv_rho) * JW.col(1) - (v * inv_rho) * JW.col(2) +
+              (0.5 * gm1 * (u * u + v * v)) * JW.col(3);
+  JU.col(1) = inv_rho * JW.col(1) - (gm1 * u) * JW.col(3);
+  JU.col(2) = inv_rho * JW.col(2) - (gm1 * v) * JW.col(3);
+  JU.col(3) = gm1 * JW.col(3);
+  if constexpr (NV == 5) {
+    JU.col(0) -= (W[4] * inv_rho) * JW.col(4);
+    JU.col(4) = inv_rho * JW.col(4);
+  }
+  return JU;
+}
+
 /// Temperature T = p/(rho R) (non-dimensional, T_inf = 1).
 template <class S>
 inline S temperature(const S& rho, const S& p, const Gas& g) {

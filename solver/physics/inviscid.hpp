@@ -38,9 +38,12 @@
 /// E_K/rho_K + (S_M - Vn_K)(S_M + p_K/(rho_K (S_K - Vn_K))), nt_K); the flux of the region
 /// containing the face speed vgn, F_K + S_K (U*_K - U_K) - vgn U*_K in the star regions.
 ///
-/// Jacobians: the same templated code evaluated with forward-mode duals (dual.hpp) gives the
-/// exact derivatives of the complete flux (Roe average, |lambda|, entropy fix and low-Mach factor
-/// included; at a switch the active branch's one-sided derivative).
+/// Jacobians: exact derivatives of the complete flux (Roe average, |lambda|, entropy fix and
+/// low-Mach factor included; at a switch the active branch's one-sided derivative). HLLC's come
+/// from the same templated code evaluated with forward-mode duals (dual.hpp). Roe's are
+/// assembled by the chain rule through the flux's structure, with duals only through the
+/// dissipation kernel (roe_flux_jacobian); the all-dual version (roe_flux_jacobian_ad) is kept
+/// as its test reference.
 #include <string>
 
 #include "solver/physics/dual.hpp"
@@ -79,12 +82,119 @@ inline State<S, NV> physical_flux_t(const State<S, NV>& U, const FaceMotion& f, 
   return F;
 }
 
+/// Roe-averaged face state (rho~, u~, v~, H~, nt~; nt~ unused when NV = 4).
+template <class S>
+struct RoeAverages {
+  S rho, u, v, H, nt;
+};
+/// Jumps W_R - W_L of the primitive variables (rho, u, v, p, nt).
+template <class S>
+struct PrimitiveJumps {
+  S rho, u, v, p, nt;
+};
+
+/// Wave speeds of the Roe-averaged state: sound speed, normal and relative velocity, the
+/// absolute eigenvalues with Harten's fix on the acoustic ones, and Rieper's factor z (1 when
+/// the low-Mach fix is off).
+template <class S>
+struct RoeWaves {
+  S q2, c2, c, vn, l1, l2, l3, z;
+};
+template <class S>
+inline RoeWaves<S> roe_waves_t(const RoeAverages<S>& a, const FaceMotion& f, const Gas& g,
+                               const RoeOptions& opt) {
+  RoeWaves<S> w;
+  w.q2 = a.u * a.u + a.v * a.v;
+  w.c2 = (g.gamma - 1.0) * (a.H - 0.5 * w.q2);
+  w.c = sqrt(w.c2);
+  w.vn = a.u * f.n[0] + a.v * f.n[1];
+  const S vr = w.vn - f.vgn;
+  w.l1 = abs(vr - w.c);
+  w.l2 = abs(vr);
+  w.l3 = abs(vr + w.c);
+  if (opt.entropy_fix > 0.0) {
+    const S delta = opt.entropy_fix * (w.l2 + w.c);
+    if (value(w.l1) < value(delta)) w.l1 = (w.l1 * w.l1 + delta * delta) / (2.0 * delta);
+    if (value(w.l3) < value(delta)) w.l3 = (w.l3 * w.l3 + delta * delta) / (2.0 * delta);
+  }
+  w.z = S(1.0);
+  if (opt.low_mach == RoeOptions::LowMach::rieper && value(w.q2) > 0.0)
+    w.z = min_of<S>(sqrt(w.q2) / w.c, S(1.0));
+  return w;
+}
+
+/// Roe dissipation sum_k |lambda_k| alpha_k r_k (file comment) from the Roe averages, their
+/// waves and the primitive jumps; the Roe flux is the central flux minus half of it. Linear in
+/// the jumps. The jumps' scalar type J is S or double (for derivatives in the averages alone).
+template <class S, class J, int NV>
+inline State<S, NV> roe_dissipation_t(const RoeAverages<S>& a, const RoeWaves<S>& w,
+                                      const PrimitiveJumps<J>& j, const FaceMotion& f) {
+  const double nx = f.n[0], ny = f.n[1];
+  const J dvn = j.u * nx + j.v * ny;
+  const S inv_c2 = 1.0 / w.c2;
+  const S rc = a.rho * w.c * w.z * dvn;
+  const S a1 = w.l1 * (0.5 * (j.p - rc) * inv_c2);
+  const S a3 = w.l3 * (0.5 * (j.p + rc) * inv_c2);
+  const S a2 = w.l2 * (j.rho - j.p * inv_c2);
+  const S sh = w.l2 * a.rho;  // shear-wave strength factor
+
+  const S a13 = a1 + a3;
+  const S a31 = (a3 - a1) * w.c;
+  const S d0 = a13 + a2;
+  State<S, NV> D;
+  D[0] = d0;
+  D[1] = d0 * a.u + a31 * nx + sh * (j.u - dvn * nx);
+  D[2] = d0 * a.v + a31 * ny + sh * (j.v - dvn * ny);
+  D[3] = a13 * a.H + a31 * w.vn + a2 * (0.5 * w.q2) + sh * (a.u * j.u + a.v * j.v - w.vn * dvn);
+  if constexpr (NV == 5) D[4] = d0 * a.nt + sh * j.nt;
+  return D;
+}
+
+/// dD/d(jumps) of roe_dissipation_t (columns rho, u, v, p, nt) at fixed averages: the Roe
+/// matrix |A~| in primitive jumps, written out from the formulas above.
+template <int NV>
+inline Mat<NV> roe_dissipation_jump_jacobian(const RoeAverages<double>& a,
+                                             const RoeWaves<double>& w, const FaceMotion& f) {
+  const double nx = f.n[0], ny = f.n[1];
+  const double inv_c2 = 1.0 / w.c2;
+  const double p1 = 0.5 * w.l1 * inv_c2, p3 = 0.5 * w.l3 * inv_c2;
+  const double rcz = a.rho * w.c * w.z;
+  const double sh = w.l2 * a.rho;
+  // Gradients of a1 + a3, (a3 - a1) c and a2 over the jumps (rho, u, v, p, nt).
+  Vec<NV> g13 = Vec<NV>::Zero(), g31 = Vec<NV>::Zero(), g2 = Vec<NV>::Zero();
+  g13[1] = (p3 - p1) * rcz * nx;
+  g13[2] = (p3 - p1) * rcz * ny;
+  g13[3] = p1 + p3;
+  g31[1] = w.c * (p3 + p1) * rcz * nx;
+  g31[2] = w.c * (p3 + p1) * rcz * ny;
+  g31[3] = w.c * (p3 - p1);
+  g2[0] = w.l2;
+  g2[3] = -w.l2 * inv_c2;
+  const Vec<NV> gd0 = g13 + g2;
+  Mat<NV> M;
+  M.row(0) = gd0.transpose();
+  M.row(1) = (a.u * gd0 + nx * g31).transpose();
+  M.row(2) = (a.v * gd0 + ny * g31).transpose();
+  M.row(3) = (a.H * g13 + w.vn * g31 + (0.5 * w.q2) * g2).transpose();
+  // Shear terms sh (du - dvn nx), sh (dv - dvn ny), sh (u du + v dv - vn dvn), sh dnt.
+  M(1, 1) += sh * (1.0 - nx * nx);
+  M(1, 2) -= sh * nx * ny;
+  M(2, 1) -= sh * nx * ny;
+  M(2, 2) += sh * (1.0 - ny * ny);
+  M(3, 1) += sh * (a.u - w.vn * nx);
+  M(3, 2) += sh * (a.v - w.vn * ny);
+  if constexpr (NV == 5) {
+    M.row(4) = (a.nt * gd0).transpose();
+    M(4, 4) += sh;
+  }
+  return M;
+}
+
 /// Roe flux with Harten's entropy fix and optional low-Mach fix (templated kernel).
 template <class S, int NV>
 inline State<S, NV> roe_flux_t(const State<S, NV>& UL, const State<S, NV>& UR, const FaceMotion& f,
                                const Gas& g, const RoeOptions& opt) {
   const double nx = f.n[0], ny = f.n[1];
-  const double gm1 = g.gamma - 1.0;
   const State<S, NV> WL = to_primitive<S, NV>(UL, g);
   const State<S, NV> WR = to_primitive<S, NV>(UR, g);
   const S vnL = WL[1] * nx + WL[2] * ny;
@@ -103,57 +213,29 @@ inline State<S, NV> roe_flux_t(const State<S, NV>& UL, const State<S, NV>& UR, c
     if constexpr (NV == 5) F[4] = 0.5 * (UL[4] * vrL + UR[4] * vrR);
   }
 
-  // Roe averages.
+  // Roe averages and jumps.
   const S sL = sqrt(WL[0]), sR = sqrt(WR[0]);
   const S wl = sL / (sL + sR);
   const S wr = 1.0 - wl;
-  const S rho = sL * sR;
-  const S u = wl * WL[1] + wr * WR[1];
-  const S v = wl * WL[2] + wr * WR[2];
-  const S H = wl * HL + wr * HR;
-  const S q2 = u * u + v * v;
-  const S c2 = gm1 * (H - 0.5 * q2);
-  const S c = sqrt(c2);
-  const S vn = u * nx + v * ny;
-  const S vr = vn - f.vgn;
-
-  // Absolute eigenvalues with Harten's fix on the acoustic waves.
-  S l1 = abs(vr - c), l2 = abs(vr), l3 = abs(vr + c);
-  if (opt.entropy_fix > 0.0) {
-    const S delta = opt.entropy_fix * (l2 + c);
-    if (value(l1) < value(delta)) l1 = (l1 * l1 + delta * delta) / (2.0 * delta);
-    if (value(l3) < value(delta)) l3 = (l3 * l3 + delta * delta) / (2.0 * delta);
-  }
-
-  // Jumps and wave strengths.
-  const S drho = WR[0] - WL[0];
-  const S du = WR[1] - WL[1];
-  const S dv = WR[2] - WL[2];
-  const S dp = WR[3] - WL[3];
-  const S dvn = vnR - vnL;
-  S dvn_ac = dvn;
-  if (opt.low_mach == RoeOptions::LowMach::rieper && value(q2) > 0.0) {
-    const S z = min_of<S>(sqrt(q2) / c, S(1.0));
-    dvn_ac = z * dvn;
-  }
-  const S inv_c2 = 1.0 / c2;
-  const S a1 = l1 * (0.5 * (dp - rho * c * dvn_ac) * inv_c2);
-  const S a3 = l3 * (0.5 * (dp + rho * c * dvn_ac) * inv_c2);
-  const S alpha2 = drho - dp * inv_c2;
-  const S a2 = l2 * alpha2;
-  const S sh = l2 * rho;  // shear-wave strength factor
-
-  const S a13 = a1 + a3;
-  const S a31 = (a3 - a1) * c;
-  const S d0 = a13 + a2;
-  F[0] -= 0.5 * d0;
-  F[1] -= 0.5 * (d0 * u + a31 * nx + sh * (du - dvn * nx));
-  F[2] -= 0.5 * (d0 * v + a31 * ny + sh * (dv - dvn * ny));
-  F[3] -= 0.5 * (a13 * H + a31 * vn + a2 * (0.5 * q2) + sh * (u * du + v * dv - vn * dvn));
+  RoeAverages<S> a;
+  a.rho = sL * sR;
+  a.u = wl * WL[1] + wr * WR[1];
+  a.v = wl * WL[2] + wr * WR[2];
+  a.H = wl * HL + wr * HR;
+  PrimitiveJumps<S> j;
+  j.rho = WR[0] - WL[0];
+  j.u = WR[1] - WL[1];
+  j.v = WR[2] - WL[2];
+  j.p = WR[3] - WL[3];
   if constexpr (NV == 5) {
-    const S nt = wl * WL[4] + wr * WR[4];
-    F[4] -= 0.5 * (d0 * nt + sh * (WR[4] - WL[4]));
+    a.nt = wl * WL[4] + wr * WR[4];
+    j.nt = WR[4] - WL[4];
+  } else {
+    a.nt = S(0.0);
+    j.nt = S(0.0);
   }
+  const State<S, NV> D = roe_dissipation_t<S, S, NV>(a, roe_waves_t<S>(a, f, g, opt), j, f);
+  for (int k = 0; k < NV; ++k) F[k] -= 0.5 * D[k];
   return F;
 }
 
@@ -255,11 +337,12 @@ inline Vec<NV> roe_flux(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& 
                         const RoeOptions& opt = {}) {
   return to_vec<NV>(roe_flux_t<double, NV>(to_state<NV>(UL), to_state<NV>(UR), f, g, opt));
 }
-/// Roe flux and its exact Jacobians with respect to U_L and U_R.
+/// Roe flux and its exact Jacobians by forward-mode duals through the whole kernel (10
+/// directions for NV = 5). The reference for roe_flux_jacobian in the unit tests.
 template <int NV>
-inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& f,
-                              const Gas& g, const RoeOptions& opt, Vec<NV>& flux, Mat<NV>& dF_dUL,
-                              Mat<NV>& dF_dUR) {
+inline void roe_flux_jacobian_ad(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& f,
+                                 const Gas& g, const RoeOptions& opt, Vec<NV>& flux,
+                                 Mat<NV>& dF_dUL, Mat<NV>& dF_dUR) {
   using D = Dual<2 * NV>;
   two_state_jacobian<NV>(
       UL, UR,
@@ -267,6 +350,137 @@ inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMo
         return roe_flux_t<D, NV>(l, r, f, g, opt);
       },
       flux, dF_dUL, dF_dUR);
+}
+
+/// Relative physical flux F(U).n - vgn U (conservative U, primitive W of the same state) and
+/// its Jacobian with respect to W = (rho, u, v, p[, nt]).
+template <int NV>
+inline void physical_flux_primitive_jacobian(const Vec<NV>& U, const Vec<NV>& W,
+                                             const FaceMotion& f, const Gas& g, Vec<NV>& F,
+                                             Mat<NV>& A) {
+  const double nx = f.n[0], ny = f.n[1];
+  const double rho = W[0], u = W[1], v = W[2], p = W[3];
+  const double vn = u * nx + v * ny, vr = vn - f.vgn;
+  F[0] = U[0] * vr;
+  F[1] = U[1] * vr + p * nx;
+  F[2] = U[2] * vr + p * ny;
+  F[3] = U[3] * vr + p * vn;
+  A(0, 0) = vr;
+  A(0, 1) = rho * nx;
+  A(0, 2) = rho * ny;
+  A(0, 3) = 0.0;
+  A(1, 0) = u * vr;
+  A(1, 1) = rho * vr + U[1] * nx;
+  A(1, 2) = U[1] * ny;
+  A(1, 3) = nx;
+  A(2, 0) = v * vr;
+  A(2, 1) = U[2] * nx;
+  A(2, 2) = rho * vr + U[2] * ny;
+  A(2, 3) = ny;
+  A(3, 0) = 0.5 * (u * u + v * v) * vr;
+  A(3, 1) = U[1] * vr + (U[3] + p) * nx;
+  A(3, 2) = U[2] * vr + (U[3] + p) * ny;
+  A(3, 3) = vr / (g.gamma - 1.0) + vn;
+  if constexpr (NV == 5) {
+    F[4] = U[4] * vr;
+    A(0, 4) = A(1, 4) = A(2, 4) = A(3, 4) = 0.0;
+    A(4, 0) = W[4] * vr;
+    A(4, 1) = U[4] * nx;
+    A(4, 2) = U[4] * ny;
+    A(4, 3) = 0.0;
+    A(4, 4) = U[0] * vr;
+  }
+}
+
+/// Roe flux and its exact Jacobians with respect to U_L and U_R, assembled by the chain rule
+/// through the structure of the flux rather than by duals through all of it:
+///   F = (F_n(W_L) + F_n(W_R))/2 - D(a, dW)/2,   a = Roe averages (rho~, u~, v~, H~, nt~),
+///   dF/dW_L = A(W_L)/2 - (dD/da da/dW_L - dD/d(dW))/2,
+///   dF/dW_R = A(W_R)/2 - (dD/da da/dW_R + dD/d(dW))/2,   dF/dU = dF/dW dW/dU,
+/// with A the analytic primitive Jacobian of the physical flux, da/dW from the formulas of the
+/// averages (sparse), dD/da from a dual pass seeded on the averages alone through the waves and
+/// the dissipation kernel (|lambda|, entropy fix and low-Mach factor included), and dD/d(dW)
+/// written out (roe_dissipation_jump_jacobian; D is linear in the jumps). Equal to
+/// roe_flux_jacobian_ad to round-off (unit test), at a fraction of its cost (bench_physics).
+template <int NV>
+inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& f,
+                              const Gas& g, const RoeOptions& opt, Vec<NV>& flux, Mat<NV>& dF_dUL,
+                              Mat<NV>& dF_dUR) {
+  const Vec<NV> WL = primitive<NV>(UL, g), WR = primitive<NV>(UR, g);
+  Vec<NV> FL, FR;
+  Mat<NV> AL, AR;
+  physical_flux_primitive_jacobian<NV>(UL, WL, f, g, FL, AL);
+  physical_flux_primitive_jacobian<NV>(UR, WR, f, g, FR, AR);
+
+  // Roe averages, and their derivatives with respect to W_L and W_R (rows rho~, u~, v~, H~,
+  // nt~; columns rho, u, v, p, nt).
+  const double sL = std::sqrt(WL[0]), sR = std::sqrt(WR[0]), s = sL + sR;
+  const double wl = sL / s, wr = 1.0 - wl;
+  const double HL = (UL[3] + WL[3]) / WL[0], HR = (UR[3] + WR[3]) / WR[0];
+  const double wl_rL = sR / (2.0 * sL * s * s);   // d wl / d rho_L
+  const double wl_rR = -sL / (2.0 * sR * s * s);  // d wl / d rho_R
+  const double kh = g.gamma / (g.gamma - 1.0);    // H = kh p/rho + |u|^2/2
+  Mat<NV> aL = Mat<NV>::Zero(), aR = Mat<NV>::Zero();
+  aL(0, 0) = 0.5 * sR / sL;
+  aR(0, 0) = 0.5 * sL / sR;
+  for (int k = 1; k <= 2; ++k) {
+    aL(k, 0) = (WL[k] - WR[k]) * wl_rL;
+    aR(k, 0) = (WL[k] - WR[k]) * wl_rR;
+    aL(k, k) = wl;
+    aR(k, k) = wr;
+  }
+  aL(3, 0) = (HL - HR) * wl_rL - wl * kh * WL[3] / (WL[0] * WL[0]);
+  aR(3, 0) = (HL - HR) * wl_rR - wr * kh * WR[3] / (WR[0] * WR[0]);
+  aL(3, 1) = wl * WL[1];
+  aR(3, 1) = wr * WR[1];
+  aL(3, 2) = wl * WL[2];
+  aR(3, 2) = wr * WR[2];
+  aL(3, 3) = wl * kh / WL[0];
+  aR(3, 3) = wr * kh / WR[0];
+
+  RoeAverages<double> av;
+  av.rho = sL * sR;
+  av.u = wl * WL[1] + wr * WR[1];
+  av.v = wl * WL[2] + wr * WR[2];
+  av.H = wl * HL + wr * HR;
+  PrimitiveJumps<double> j;
+  j.rho = WR[0] - WL[0];
+  j.u = WR[1] - WL[1];
+  j.v = WR[2] - WL[2];
+  j.p = WR[3] - WL[3];
+  if constexpr (NV == 5) {
+    av.nt = wl * WL[4] + wr * WR[4];
+    j.nt = WR[4] - WL[4];
+    aL(4, 0) = (WL[4] - WR[4]) * wl_rL;
+    aR(4, 0) = (WL[4] - WR[4]) * wl_rR;
+    aL(4, 4) = wl;
+    aR(4, 4) = wr;
+  } else {
+    av.nt = 0.0;
+    j.nt = 0.0;
+  }
+  // dD/da by duals seeded on the averages (jumps plain numbers); dD/d(jumps) written out.
+  using D = Dual<NV>;
+  RoeAverages<D> a;
+  a.rho = D::seed(av.rho, 0);
+  a.u = D::seed(av.u, 1);
+  a.v = D::seed(av.v, 2);
+  a.H = D::seed(av.H, 3);
+  a.nt = D(0.0);
+  if constexpr (NV == 5) a.nt = D::seed(av.nt, 4);
+  const RoeWaves<D> wd = roe_waves_t<D>(a, f, g, opt);
+  const State<D, NV> Dis = roe_dissipation_t<D, double, NV>(a, wd, j, f);
+  const RoeWaves<double> wv{wd.q2.v, wd.c2.v, wd.c.v, wd.vn.v, wd.l1.v, wd.l2.v, wd.l3.v, wd.z.v};
+  const Mat<NV> Dj = roe_dissipation_jump_jacobian<NV>(av, wv, f);
+  Mat<NV> Da;
+  for (int i = 0; i < NV; ++i) {
+    flux[i] = 0.5 * (FL[i] + FR[i]) - 0.5 * Dis[i].v;
+    for (int k = 0; k < NV; ++k) Da(i, k) = Dis[i].d[k];
+  }
+  const Mat<NV> JWL = 0.5 * (AL - Da * aL + Dj);
+  const Mat<NV> JWR = 0.5 * (AR - Da * aR - Dj);
+  dF_dUL = primitive_to_conservative_chain<NV>(JWL, WL, g);
+  dF_dUR = primitive_to_conservative_chain<NV>(JWR, WR, g);
 }
 
 /// HLLC flux per unit face length between conservative states UL, UR.

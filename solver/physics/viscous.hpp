@@ -19,7 +19,9 @@
 ///   grad_f = avg_grad + [(q_R - q_L)/|d| - avg_grad . e] e,   e = d/|d|,
 /// d = centroid_R - centroid_L. For the compact ("two-point") preconditioner Jacobian avg_grad
 /// is frozen and the two-point part, the face state and mu(T_f), mu_t(W_f) are differentiated
-/// exactly with respect to U_L and U_R.
+/// exactly with respect to U_L and U_R (by the chain rule through W_f and q_R - q_L,
+/// viscous_flux_compact_jacobian; the all-dual viscous_flux_compact_jacobian_ad is its test
+/// reference).
 #include <Eigen/Core>
 
 #include "solver/physics/dual.hpp"
@@ -111,27 +113,29 @@ inline Gradients face_gradient(const Gradients& avg, const Eigen::Vector4d& qL,
 }
 
 /// Viscous flux kernel at face primitive state W (rho, u, v, p[, nt]) with gradients gq[j][x|y]
-/// of q = (u, v, T, nt), unit normal n.
-template <class S, int NV>
-inline State<S, NV> viscous_flux_t(const State<S, NV>& W, const std::array<std::array<S, 2>, 4>& gq,
-                                   const Vec2& n, const Gas& g, const ViscosityLaw& visc,
-                                   const SaConstants& sa) {
+/// of q = (u, v, T, nt), unit normal n. The state's scalar type S and the gradients' SG may
+/// differ (one of them double), for derivatives in one of the two alone; the result has the
+/// dual type of the two.
+template <class S, int NV, class SG = S, class R = decltype(S() * SG())>
+inline State<R, NV> viscous_flux_t(const State<S, NV>& W,
+                                   const std::array<std::array<SG, 2>, 4>& gq, const Vec2& n,
+                                   const Gas& g, const ViscosityLaw& visc, const SaConstants& sa) {
   const S T = temperature<S>(W[0], W[3], g);
   const S mu = visc.mu<S>(T);
   S mu_t(0.0);
   if constexpr (NV == 5) mu_t = sa_eddy_viscosity<S>(W[0], W[4], mu, sa);
   const S mu_eff = mu + mu_t;
-  const S& ux = gq[0][0];
-  const S& uy = gq[0][1];
-  const S& vx = gq[1][0];
-  const S& vy = gq[1][1];
-  const S div = ux + vy;
-  const S txx = mu_eff * (2.0 * ux - (2.0 / 3.0) * div);
-  const S tyy = mu_eff * (2.0 * vy - (2.0 / 3.0) * div);
-  const S txy = mu_eff * (uy + vx);
+  const SG& ux = gq[0][0];
+  const SG& uy = gq[0][1];
+  const SG& vx = gq[1][0];
+  const SG& vy = gq[1][1];
+  const SG div = ux + vy;
+  const R txx = mu_eff * (2.0 * ux - (2.0 / 3.0) * div);
+  const R tyy = mu_eff * (2.0 * vy - (2.0 / 3.0) * div);
+  const R txy = mu_eff * (uy + vx);
   const S k = g.cp() * (mu / g.prandtl + mu_t / g.prandtl_t);
-  State<S, NV> F;
-  F[0] = S(0.0);
+  State<R, NV> F;
+  F[0] = R(0.0);
   F[1] = txx * n[0] + txy * n[1];
   F[2] = txy * n[0] + tyy * n[1];
   F[3] = W[1] * F[1] + W[2] * F[2] + k * (gq[2][0] * n[0] + gq[2][1] * n[1]);
@@ -158,13 +162,15 @@ inline Vec<NV> viscous_flux(const Vec<NV>& Wf, const Gradients& G, const Vec2& n
 
 /// Compact two-point viscous flux and its exact Jacobians for the preconditioner: face state
 /// from (U_L + U_R) primitives, face gradient corrected with the two-point difference along
-/// d = x_R - x_L and `avg_grad` frozen. Outputs flux, dFv/dU_L, dFv/dU_R.
+/// d = x_R - x_L and `avg_grad` frozen. Outputs flux, dFv/dU_L, dFv/dU_R. This version runs
+/// duals seeded on both conservative states through the whole flux; the reference for
+/// viscous_flux_compact_jacobian in the unit tests.
 template <int NV>
-inline void viscous_flux_compact_jacobian(const Vec<NV>& UL, const Vec<NV>& UR,
-                                          const Gradients& avg_grad, const Vec2& d, const Vec2& n,
-                                          const Gas& g, const ViscosityLaw& visc,
-                                          const SaConstants& sa, Vec<NV>& flux, Mat<NV>& dF_dUL,
-                                          Mat<NV>& dF_dUR) {
+inline void viscous_flux_compact_jacobian_ad(const Vec<NV>& UL, const Vec<NV>& UR,
+                                             const Gradients& avg_grad, const Vec2& d,
+                                             const Vec2& n, const Gas& g, const ViscosityLaw& visc,
+                                             const SaConstants& sa, Vec<NV>& flux, Mat<NV>& dF_dUL,
+                                             Mat<NV>& dF_dUR) {
   using D = Dual<2 * NV>;
   State<D, NV> l, r;
   for (int k = 0; k < NV; ++k) {
@@ -185,6 +191,70 @@ inline void viscous_flux_compact_jacobian(const Vec<NV>& UL, const Vec<NV>& UR,
       dF_dUR(i, k) = F[i].d[NV + k];
     }
   }
+}
+
+/// The compact viscous flux and its exact Jacobians (as viscous_flux_compact_jacobian_ad, to
+/// round-off) by the chain rule through the flux's structure: the flux is a function of the
+/// face state W_f = (W_L + W_R)/2 and of the face gradient, which depends on the two states
+/// only through dq = q_R - q_L, so
+///   dF/dW_L = dF/dW_f / 2 - dF/d(dq) dq_L/dW_L,   dF/dW_R = dF/dW_f / 2 + dF/d(dq) dq_R/dW_R,
+/// with q = (u, v, T, nt), dT/drho = -T/rho, dT/dp = 1/(rho R), and dF/dU = dF/dW dW/dU. The
+/// two partials come from two narrow dual passes: NV directions on W_f with the gradient plain,
+/// 4 directions on dq with the state plain.
+template <int NV>
+inline void viscous_flux_compact_jacobian(const Vec<NV>& UL, const Vec<NV>& UR,
+                                          const Gradients& avg_grad, const Vec2& d, const Vec2& n,
+                                          const Gas& g, const ViscosityLaw& visc,
+                                          const SaConstants& sa, Vec<NV>& flux, Mat<NV>& dF_dUL,
+                                          Mat<NV>& dF_dUR) {
+  const Vec<NV> WL = primitive<NV>(UL, g), WR = primitive<NV>(UR, g);
+  const State<double, NV> wl = to_state<NV>(WL), wr = to_state<NV>(WR);
+  const std::array<double, 4> qL = gradient_variables_t<double, NV>(wl, g);
+  const std::array<double, 4> qR = gradient_variables_t<double, NV>(wr, g);
+
+  // dF/dW_f at the frozen face gradient.
+  using D = Dual<NV>;
+  State<D, NV> wf;
+  State<double, NV> wf0;
+  for (int k = 0; k < NV; ++k) {
+    wf0[k] = 0.5 * (WL[k] + WR[k]);
+    wf[k] = D::seed(wf0[k], k);
+  }
+  const auto gq = face_gradient_t<double>(avg_grad, qL, qR, d);
+  const State<D, NV> F = viscous_flux_t<D, NV, double>(wf, gq, n, g, visc, sa);
+
+  // dF/d(dq) at the frozen face state: q_L plain, q_R seeded.
+  using G = Dual<4>;
+  std::array<G, 4> gl, gr;
+  for (int j = 0; j < 4; ++j) {
+    gl[j] = G(qL[j]);
+    gr[j] = G::seed(qR[j], j);
+  }
+  const auto gqd = face_gradient_t<G>(avg_grad, gl, gr, d);
+  const State<G, NV> Fq = viscous_flux_t<double, NV, G>(wf0, gqd, n, g, visc, sa);
+
+  const double tl_r = -qL[2] / WL[0], tr_r = -qR[2] / WR[0];                    // dT/drho
+  const double tl_p = 1.0 / (WL[0] * g.r_gas), tr_p = 1.0 / (WR[0] * g.r_gas);  // dT/dp
+  Mat<NV> JWL, JWR;
+  for (int i = 0; i < NV; ++i) {
+    flux[i] = F[i].v;
+    for (int k = 0; k < NV; ++k) JWL(i, k) = JWR(i, k) = 0.5 * F[i].d[k];
+    const auto& dq = Fq[i].d;
+    JWL(i, 0) -= dq[2] * tl_r;
+    JWR(i, 0) += dq[2] * tr_r;
+    JWL(i, 1) -= dq[0];
+    JWR(i, 1) += dq[0];
+    JWL(i, 2) -= dq[1];
+    JWR(i, 2) += dq[1];
+    JWL(i, 3) -= dq[2] * tl_p;
+    JWR(i, 3) += dq[2] * tr_p;
+    if constexpr (NV == 5) {
+      JWL(i, 4) -= dq[3];
+      JWR(i, 4) += dq[3];
+    }
+  }
+  dF_dUL = primitive_to_conservative_chain<NV>(JWL, WL, g);
+  dF_dUR = primitive_to_conservative_chain<NV>(JWR, WR, g);
 }
 
 }  // namespace flow

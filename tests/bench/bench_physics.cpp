@@ -1,5 +1,6 @@
 // Micro-benchmarks of the pointwise physics: Roe/HLLC flux with and without the exact
-// Jacobians, compact viscous Jacobian, SA source Jacobian. Run: build/bench/bench_physics
+// Jacobians (the chain-rule Jacobians of the Roe and compact viscous fluxes beside their
+// all-dual references), SA source Jacobian. Run: build/bench/bench_physics
 #include <benchmark/benchmark.h>
 
 #include <random>
@@ -68,6 +69,22 @@ void BM_RoeFluxJacobian(benchmark::State& st) {
 }
 BENCHMARK(BM_RoeFluxJacobian);
 
+void BM_RoeFluxJacobianAllDual(benchmark::State& st) {
+  const Gas g = gas();
+  const auto s = samples(g);
+  const RoeOptions opt;
+  Vec<5> F;
+  Mat<5> JL, JR;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const Sample& x = s[i++ & 255];
+    roe_flux_jacobian_ad<5>(x.UL, x.UR, x.f, g, opt, F, JL, JR);
+    benchmark::DoNotOptimize(JL.data());
+    benchmark::DoNotOptimize(JR.data());
+  }
+}
+BENCHMARK(BM_RoeFluxJacobianAllDual);
+
 void BM_HllcFluxJacobian(benchmark::State& st) {
   const Gas g = gas();
   const auto s = samples(g);
@@ -102,6 +119,26 @@ void BM_ViscousCompactJacobian(benchmark::State& st) {
   }
 }
 BENCHMARK(BM_ViscousCompactJacobian);
+
+void BM_ViscousCompactJacobianAllDual(benchmark::State& st) {
+  const Gas g = gas();
+  const auto s = samples(g);
+  ViscosityLaw visc;
+  visc.mu_inf = 1e-5;
+  const SaConstants sa;
+  Gradients avg = Gradients::Constant(0.1);
+  Vec<5> F;
+  Mat<5> JL, JR;
+  std::size_t i = 0;
+  for (auto _ : st) {
+    const Sample& x = s[i++ & 255];
+    viscous_flux_compact_jacobian_ad<5>(x.UL, x.UR, avg, Vec2(0.01, 0.002), x.f.n, g, visc, sa, F,
+                                        JL, JR);
+    benchmark::DoNotOptimize(JL.data());
+    benchmark::DoNotOptimize(JR.data());
+  }
+}
+BENCHMARK(BM_ViscousCompactJacobianAllDual);
 
 void BM_SaSourceJacobian(benchmark::State& st) {
   const Gas g = gas();

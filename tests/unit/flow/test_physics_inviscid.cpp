@@ -171,6 +171,17 @@ void check_jacobians(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& f, 
   const auto fr = [&](const Vec<NV>& u) { return inviscid_flux<NV>(scheme, UL, u, f, g, opt); };
   EXPECT_LT(rel_error(JL, fd_jacobian<NV, NV>(fl, UL)), 1e-6);
   EXPECT_LT(rel_error(JR, fd_jacobian<NV, NV>(fr, UR)), 1e-6);
+  if (scheme == InviscidScheme::roe) {
+    // The chain-rule Jacobian against the all-dual derivative of the same kernel: equal to
+    // round-off (a few ulps of the largest entry, amplified by at most the conditioning of the
+    // 5x5 products), far tighter than the finite-difference check above.
+    Vec<NV> Fad;
+    Mat<NV> JLad, JRad;
+    roe_flux_jacobian_ad<NV>(UL, UR, f, g, opt, Fad, JLad, JRad);
+    EXPECT_LT((F - Fad).norm(), 1e-13 * Fad.norm());
+    EXPECT_LT((JL - JLad).norm(), 1e-12 * JLad.norm());
+    EXPECT_LT((JR - JRad).norm(), 1e-12 * JRad.norm());
+  }
 }
 
 TEST(PhysicsInviscid, JacobiansMatchFiniteDifferencesAtRandomStates) {

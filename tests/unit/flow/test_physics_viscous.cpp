@@ -103,6 +103,13 @@ TEST(PhysicsViscous, CompactJacobianMatchesFiniteDifferences) {
       Mat<5> JL, JR;
       viscous_flux_compact_jacobian<5>(UL, UR, avg, d, n, g, visc, sa, F, JL, JR);
       EXPECT_LT((F - flux(UL, UR)).norm(), 1e-12 * F.norm());
+      // Against the all-dual derivative of the same flux: equal to round-off.
+      Vec<5> Fad;
+      Mat<5> JLad, JRad;
+      viscous_flux_compact_jacobian_ad<5>(UL, UR, avg, d, n, g, visc, sa, Fad, JLad, JRad);
+      EXPECT_LT((F - Fad).norm(), 1e-13 * Fad.norm());
+      EXPECT_LT((JL - JLad).norm(), 1e-12 * JLad.norm());
+      EXPECT_LT((JR - JRad).norm(), 1e-12 * JRad.norm());
       const auto fl = [&](const Vec<5>& u) { return flux(u, UR); };
       const auto fr = [&](const Vec<5>& u) { return flux(UL, u); };
       // Mass row is identically zero; rel_error floors the scale at 1e-12.
@@ -120,6 +127,12 @@ TEST(PhysicsViscous, CompactJacobianMatchesFiniteDifferences) {
       };
       const Vec<4> ul4 = UL.head<4>();
       EXPECT_LT(ptest::rel_error(JL4, ptest::fd_jacobian<4, 4>(fl4, ul4)), 1e-6);
+      Vec<4> F4ad;
+      Mat<4> JL4ad, JR4ad;
+      viscous_flux_compact_jacobian_ad<4>(UL.head<4>(), UR.head<4>(), avg, d, n, g, visc, sa, F4ad,
+                                          JL4ad, JR4ad);
+      EXPECT_LT((JL4 - JL4ad).norm(), 1e-12 * JL4ad.norm());
+      EXPECT_LT((JR4 - JR4ad).norm(), 1e-12 * JR4ad.norm());
     }
   }
 }
