@@ -402,11 +402,13 @@ inline void physical_flux_primitive_jacobian(const Vec<NV>& U, const Vec<NV>& W,
 /// the dissipation kernel (|lambda|, entropy fix and low-Mach factor included), and dD/d(dW)
 /// written out (roe_dissipation_jump_jacobian; D is linear in the jumps). Equal to
 /// roe_flux_jacobian_ad to round-off (unit test), at a fraction of its cost (bench_physics).
+/// roe_flux_primitive_jacobian gives dF/dW_L, dF/dW_R (WL, WR the primitives of UL, UR), for
+/// callers that add other primitive Jacobians before the one chain rule to U.
 template <int NV>
-inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& f,
-                              const Gas& g, const RoeOptions& opt, Vec<NV>& flux, Mat<NV>& dF_dUL,
-                              Mat<NV>& dF_dUR) {
-  const Vec<NV> WL = primitive<NV>(UL, g), WR = primitive<NV>(UR, g);
+inline void roe_flux_primitive_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const Vec<NV>& WL,
+                                        const Vec<NV>& WR, const FaceMotion& f, const Gas& g,
+                                        const RoeOptions& opt, Vec<NV>& flux, Mat<NV>& JWL,
+                                        Mat<NV>& JWR) {
   Vec<NV> FL, FR;
   Mat<NV> AL, AR;
   physical_flux_primitive_jacobian<NV>(UL, WL, f, g, FL, AL);
@@ -459,8 +461,20 @@ inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMo
     av.nt = 0.0;
     j.nt = 0.0;
   }
-  // dD/da by duals seeded on the averages (jumps plain numbers); dD/d(jumps) written out.
+  // dD/da by duals seeded on the averages (jumps plain numbers); the waves depend on (u~, v~, H~)
+  // alone, so they run with those three directions and are then placed among the NV.
+  using D3 = Dual<3>;
+  RoeAverages<D3> a3{D3(av.rho), D3::seed(av.u, 0), D3::seed(av.v, 1), D3::seed(av.H, 2),
+                     D3(av.nt)};
+  const RoeWaves<D3> w3 = roe_waves_t<D3>(a3, f, g, opt);
   using D = Dual<NV>;
+  const auto lift = [](const D3& x) {
+    D r(x.v);
+    for (int k = 0; k < 3; ++k) r.d[1 + k] = x.d[k];
+    return r;
+  };
+  const RoeWaves<D> wd{lift(w3.q2), lift(w3.c2), lift(w3.c),  lift(w3.vn),
+                       lift(w3.l1), lift(w3.l2), lift(w3.l3), lift(w3.z)};
   RoeAverages<D> a;
   a.rho = D::seed(av.rho, 0);
   a.u = D::seed(av.u, 1);
@@ -468,17 +482,35 @@ inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMo
   a.H = D::seed(av.H, 3);
   a.nt = D(0.0);
   if constexpr (NV == 5) a.nt = D::seed(av.nt, 4);
-  const RoeWaves<D> wd = roe_waves_t<D>(a, f, g, opt);
   const State<D, NV> Dis = roe_dissipation_t<D, double, NV>(a, wd, j, f);
-  const RoeWaves<double> wv{wd.q2.v, wd.c2.v, wd.c.v, wd.vn.v, wd.l1.v, wd.l2.v, wd.l3.v, wd.z.v};
+  const RoeWaves<double> wv{w3.q2.v, w3.c2.v, w3.c.v, w3.vn.v, w3.l1.v, w3.l2.v, w3.l3.v, w3.z.v};
   const Mat<NV> Dj = roe_dissipation_jump_jacobian<NV>(av, wv, f);
   Mat<NV> Da;
   for (int i = 0; i < NV; ++i) {
     flux[i] = 0.5 * (FL[i] + FR[i]) - 0.5 * Dis[i].v;
     for (int k = 0; k < NV; ++k) Da(i, k) = Dis[i].d[k];
   }
-  const Mat<NV> JWL = 0.5 * (AL - Da * aL + Dj);
-  const Mat<NV> JWR = 0.5 * (AR - Da * aR - Dj);
+  // Da * da/dW with the sparsity of da/dW (column 0 full; u~, v~, nt~ on their own column;
+  // H~ on u, v, p).
+  const auto chain_avg = [&Da](const Mat<NV>& da) {
+    Mat<NV> P;
+    P.col(0) = Da * da.col(0);
+    P.col(1) = Da.col(1) * da(1, 1) + Da.col(3) * da(3, 1);
+    P.col(2) = Da.col(2) * da(2, 2) + Da.col(3) * da(3, 2);
+    P.col(3) = Da.col(3) * da(3, 3);
+    if constexpr (NV == 5) P.col(4) = Da.col(4) * da(4, 4);
+    return P;
+  };
+  JWL = 0.5 * (AL - chain_avg(aL) + Dj);
+  JWR = 0.5 * (AR - chain_avg(aR) - Dj);
+}
+template <int NV>
+inline void roe_flux_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, const FaceMotion& f,
+                              const Gas& g, const RoeOptions& opt, Vec<NV>& flux, Mat<NV>& dF_dUL,
+                              Mat<NV>& dF_dUR) {
+  const Vec<NV> WL = primitive<NV>(UL, g), WR = primitive<NV>(UR, g);
+  Mat<NV> JWL, JWR;
+  roe_flux_primitive_jacobian<NV>(UL, UR, WL, WR, f, g, opt, flux, JWL, JWR);
   dF_dUL = primitive_to_conservative_chain<NV>(JWL, WL, g);
   dF_dUR = primitive_to_conservative_chain<NV>(JWR, WR, g);
 }

@@ -164,15 +164,25 @@ inline double sa_source_value(double rho, double nu_tilde, double mu, const SaSo
 inline void sa_source_jacobian(const Vec<5>& U, const SaSourceInputs& in, const Gas& gas,
                                const ViscosityLaw& visc, const SaConstants& c, SaVariant variant,
                                double& q, Vec<5>& dq_du) {
-  using D = Dual<5>;
-  State<D, 5> u;
-  for (int k = 0; k < 5; ++k) u[k] = D::seed(U[k], k);
-  const State<D, 5> w = to_primitive<D, 5>(u, gas);
-  const D mu = visc.mu<D>(temperature<D>(w[0], w[3], gas));
-  const D s = variant == SaVariant::ft2 ? sa_source<SaWithFt2, D>(w[0], w[4], mu, in, c)
-                                        : sa_source<SaNoFt2, D>(w[0], w[4], mu, in, c);
+  // The source depends on U through rho, nt = U_4/rho and mu(T), T = p/(rho R): duals on
+  // (rho, nt, mu), then the chain rule to U (dp/dU = (gamma - 1)(|u|^2/2, -u, -v, 1, 0)).
+  const Vec<5> W = primitive<5>(U, gas);
+  const double T = temperature<double>(W[0], W[3], gas);
+  const Dual<1> mu1 = visc.mu<Dual<1>>(Dual<1>::seed(T, 0));
+  using D = Dual<3>;
+  const D rho = D::seed(W[0], 0), nt = D::seed(W[4], 1), mu = D::seed(mu1.v, 2);
+  const D s = variant == SaVariant::ft2 ? sa_source<SaWithFt2, D>(rho, nt, mu, in, c)
+                                        : sa_source<SaNoFt2, D>(rho, nt, mu, in, c);
   q = s.v;
-  for (int k = 0; k < 5; ++k) dq_du[k] = s.d[k];
+  const double gm1 = gas.gamma - 1.0, inv_rho = 1.0 / W[0];
+  const double s_T = s.d[2] * mu1.d[0];  // dq/dT
+  const double s_p = s_T * inv_rho / gas.r_gas;
+  dq_du[0] = s.d[0] - s.d[1] * W[4] * inv_rho - s_T * T * inv_rho +
+             s_p * 0.5 * gm1 * (W[1] * W[1] + W[2] * W[2]);
+  dq_du[1] = -s_p * gm1 * W[1];
+  dq_du[2] = -s_p * gm1 * W[2];
+  dq_du[3] = s_p * gm1;
+  dq_du[4] = s.d[1] * inv_rho;
 }
 
 }  // namespace flow

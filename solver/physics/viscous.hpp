@@ -112,39 +112,62 @@ inline Gradients face_gradient(const Gradients& avg, const Eigen::Vector4d& qL,
   return G;
 }
 
-/// Viscous flux kernel at face primitive state W (rho, u, v, p[, nt]) with gradients gq[j][x|y]
-/// of q = (u, v, T, nt), unit normal n. The state's scalar type S and the gradients' SG may
-/// differ (one of them double), for derivatives in one of the two alone; the result has the
-/// dual type of the two.
-template <class S, int NV, class SG = S, class R = decltype(S() * SG())>
-inline State<R, NV> viscous_flux_t(const State<S, NV>& W,
-                                   const std::array<std::array<SG, 2>, 4>& gq, const Vec2& n,
-                                   const Gas& g, const ViscosityLaw& visc, const SaConstants& sa) {
+/// The state-dependent coefficients of the viscous flux at face primitive state W: effective
+/// viscosity mu + mu_t, heat conductivity cp (mu/Pr + mu_t/Pr_t) and the SA diffusivity
+/// (1/sigma) rho (nu + nt fn) (zero when NV = 4). The flux is linear in the gradients with
+/// these coefficients.
+template <class S>
+struct ViscousCoefficients {
+  S mu_eff, k, sa_diff;
+};
+template <class S, int NV>
+inline ViscousCoefficients<S> viscous_coefficients_t(const State<S, NV>& W, const Gas& g,
+                                                     const ViscosityLaw& visc,
+                                                     const SaConstants& sa) {
   const S T = temperature<S>(W[0], W[3], g);
   const S mu = visc.mu<S>(T);
   S mu_t(0.0);
   if constexpr (NV == 5) mu_t = sa_eddy_viscosity<S>(W[0], W[4], mu, sa);
-  const S mu_eff = mu + mu_t;
+  ViscousCoefficients<S> c{mu + mu_t, g.cp() * (mu / g.prandtl + mu_t / g.prandtl_t), S(0.0)};
+  if constexpr (NV == 5) {
+    const S nu = mu / W[0];
+    const S fn = sa_fn<S>(W[4] / nu, sa);
+    c.sa_diff = (1.0 / sa.sigma) * W[0] * (nu + W[4] * fn);
+  }
+  return c;
+}
+
+/// Viscous flux from the coefficients, the face velocity (u, v) = (W[1], W[2]) and gradients
+/// gq[j][x|y] of q = (u, v, T, nt), unit normal n. The scalar types of the state (S) and of
+/// the gradients (SG) may differ (one of them double), for derivatives in one of the two
+/// alone; the result has the dual type of the two.
+template <class S, int NV, class SG = S, class R = decltype(S() * SG())>
+inline State<R, NV> viscous_flux_from_t(const ViscousCoefficients<S>& c, const State<S, NV>& W,
+                                        const std::array<std::array<SG, 2>, 4>& gq, const Vec2& n) {
   const SG& ux = gq[0][0];
   const SG& uy = gq[0][1];
   const SG& vx = gq[1][0];
   const SG& vy = gq[1][1];
   const SG div = ux + vy;
-  const R txx = mu_eff * (2.0 * ux - (2.0 / 3.0) * div);
-  const R tyy = mu_eff * (2.0 * vy - (2.0 / 3.0) * div);
-  const R txy = mu_eff * (uy + vx);
-  const S k = g.cp() * (mu / g.prandtl + mu_t / g.prandtl_t);
+  const R txx = c.mu_eff * (2.0 * ux - (2.0 / 3.0) * div);
+  const R tyy = c.mu_eff * (2.0 * vy - (2.0 / 3.0) * div);
+  const R txy = c.mu_eff * (uy + vx);
   State<R, NV> F;
   F[0] = R(0.0);
   F[1] = txx * n[0] + txy * n[1];
   F[2] = txy * n[0] + tyy * n[1];
-  F[3] = W[1] * F[1] + W[2] * F[2] + k * (gq[2][0] * n[0] + gq[2][1] * n[1]);
-  if constexpr (NV == 5) {
-    const S nu = mu / W[0];
-    const S fn = sa_fn<S>(W[4] / nu, sa);
-    F[4] = (1.0 / sa.sigma) * W[0] * (nu + W[4] * fn) * (gq[3][0] * n[0] + gq[3][1] * n[1]);
-  }
+  F[3] = W[1] * F[1] + W[2] * F[2] + c.k * (gq[2][0] * n[0] + gq[2][1] * n[1]);
+  if constexpr (NV == 5) F[4] = c.sa_diff * (gq[3][0] * n[0] + gq[3][1] * n[1]);
   return F;
+}
+
+/// Viscous flux kernel at face primitive state W (rho, u, v, p[, nt]) with gradients gq[j][x|y]
+/// of q = (u, v, T, nt), unit normal n (scalar types as viscous_flux_from_t).
+template <class S, int NV, class SG = S, class R = decltype(S() * SG())>
+inline State<R, NV> viscous_flux_t(const State<S, NV>& W,
+                                   const std::array<std::array<SG, 2>, 4>& gq, const Vec2& n,
+                                   const Gas& g, const ViscosityLaw& visc, const SaConstants& sa) {
+  return viscous_flux_from_t<S, NV, SG, R>(viscous_coefficients_t<S, NV>(W, g, visc, sa), W, gq, n);
 }
 
 /// Viscous flux per unit face length at face primitive state Wf with face gradients G of
@@ -199,47 +222,64 @@ inline void viscous_flux_compact_jacobian_ad(const Vec<NV>& UL, const Vec<NV>& U
 /// only through dq = q_R - q_L, so
 ///   dF/dW_L = dF/dW_f / 2 - dF/d(dq) dq_L/dW_L,   dF/dW_R = dF/dW_f / 2 + dF/d(dq) dq_R/dW_R,
 /// with q = (u, v, T, nt), dT/drho = -T/rho, dT/dp = 1/(rho R), and dF/dU = dF/dW dW/dU. The
-/// two partials come from two narrow dual passes: NV directions on W_f with the gradient plain,
-/// 4 directions on dq with the state plain.
+/// partial in W_f comes from duals on (rho_f, p_f, nt_f) with the gradient plain (the face
+/// velocity enters only u_f F_x + v_f F_y, differentiated by hand); the flux is linear in the
+/// gradients, so the partial in dq is written out from the coefficients.
+/// viscous_flux_compact_primitive_jacobian gives dF/dW_L, dF/dW_R from the primitive states.
 template <int NV>
-inline void viscous_flux_compact_jacobian(const Vec<NV>& UL, const Vec<NV>& UR,
-                                          const Gradients& avg_grad, const Vec2& d, const Vec2& n,
-                                          const Gas& g, const ViscosityLaw& visc,
-                                          const SaConstants& sa, Vec<NV>& flux, Mat<NV>& dF_dUL,
-                                          Mat<NV>& dF_dUR) {
-  const Vec<NV> WL = primitive<NV>(UL, g), WR = primitive<NV>(UR, g);
+inline void viscous_flux_compact_primitive_jacobian(const Vec<NV>& WL, const Vec<NV>& WR,
+                                                    const Gradients& avg_grad, const Vec2& d,
+                                                    const Vec2& n, const Gas& g,
+                                                    const ViscosityLaw& visc, const SaConstants& sa,
+                                                    Vec<NV>& flux, Mat<NV>& JWL, Mat<NV>& JWR) {
   const State<double, NV> wl = to_state<NV>(WL), wr = to_state<NV>(WR);
   const std::array<double, 4> qL = gradient_variables_t<double, NV>(wl, g);
   const std::array<double, 4> qR = gradient_variables_t<double, NV>(wr, g);
 
-  // dF/dW_f at the frozen face gradient.
-  using D = Dual<NV>;
+  // dF/dW_f at the frozen face gradient: duals on (rho_f, p_f[, nt_f]); the face velocity
+  // enters only the energy flux u_f F_x + v_f F_y, whose derivatives are F_x and F_y.
+  using D = Dual<NV - 2>;
   State<D, NV> wf;
   State<double, NV> wf0;
   for (int k = 0; k < NV; ++k) {
     wf0[k] = 0.5 * (WL[k] + WR[k]);
-    wf[k] = D::seed(wf0[k], k);
+    wf[k] = D(wf0[k]);
   }
+  wf[0] = D::seed(wf0[0], 0);
+  wf[3] = D::seed(wf0[3], 1);
+  if constexpr (NV == 5) wf[4] = D::seed(wf0[4], 2);
   const auto gq = face_gradient_t<double>(avg_grad, qL, qR, d);
-  const State<D, NV> F = viscous_flux_t<D, NV, double>(wf, gq, n, g, visc, sa);
+  const ViscousCoefficients<D> coef = viscous_coefficients_t<D, NV>(wf, g, visc, sa);
+  const State<D, NV> F = viscous_flux_from_t<D, NV, double>(coef, wf, gq, n);
 
-  // dF/d(dq) at the frozen face state: q_L plain, q_R seeded.
-  using G = Dual<4>;
-  std::array<G, 4> gl, gr;
-  for (int j = 0; j < 4; ++j) {
-    gl[j] = G(qL[j]);
-    gr[j] = G::seed(qR[j], j);
-  }
-  const auto gqd = face_gradient_t<G>(avg_grad, gl, gr, d);
-  const State<G, NV> Fq = viscous_flux_t<double, NV, G>(wf0, gqd, n, g, visc, sa);
+  // dF/d(dq) at the frozen face state, written out: the face gradient of q_j moves by e/|d|
+  // per unit of dq_j (face_gradient_t), and the flux is linear in the gradients:
+  //   F_x = mu_eff ((4/3 ux - 2/3 vy) nx + (uy + vx) ny),
+  //   F_y = mu_eff ((uy + vx) nx + (4/3 vy - 2/3 ux) ny),
+  //   F_E = u F_x + v F_y + k dT/dn,   F_nt = sa_diff dnt/dn.
+  const double dl = d.norm();
+  const double ex = d[0] / dl, ey = d[1] / dl, en = (ex * n[0] + ey * n[1]) / dl;
+  const double me = coef.mu_eff.v / dl;
+  std::array<std::array<double, 4>, NV> dqm{};  // dqm[i][j] = dF_i/d(dq_j), j: u, v, T, nt
+  dqm[1][0] = me * ((4.0 / 3.0) * ex * n[0] + ey * n[1]);
+  dqm[1][1] = me * (-(2.0 / 3.0) * ey * n[0] + ex * n[1]);
+  dqm[2][0] = me * (ey * n[0] - (2.0 / 3.0) * ex * n[1]);
+  dqm[2][1] = me * (ex * n[0] + (4.0 / 3.0) * ey * n[1]);
+  dqm[3][0] = wf0[1] * dqm[1][0] + wf0[2] * dqm[2][0];
+  dqm[3][1] = wf0[1] * dqm[1][1] + wf0[2] * dqm[2][1];
+  dqm[3][2] = coef.k.v * en;
+  if constexpr (NV == 5) dqm[4][3] = coef.sa_diff.v * en;
 
   const double tl_r = -qL[2] / WL[0], tr_r = -qR[2] / WR[0];                    // dT/drho
   const double tl_p = 1.0 / (WL[0] * g.r_gas), tr_p = 1.0 / (WR[0] * g.r_gas);  // dT/dp
-  Mat<NV> JWL, JWR;
   for (int i = 0; i < NV; ++i) {
     flux[i] = F[i].v;
-    for (int k = 0; k < NV; ++k) JWL(i, k) = JWR(i, k) = 0.5 * F[i].d[k];
-    const auto& dq = Fq[i].d;
+    JWL(i, 0) = JWR(i, 0) = 0.5 * F[i].d[0];
+    JWL(i, 1) = JWR(i, 1) = i == 3 ? 0.5 * F[1].v : 0.0;
+    JWL(i, 2) = JWR(i, 2) = i == 3 ? 0.5 * F[2].v : 0.0;
+    JWL(i, 3) = JWR(i, 3) = 0.5 * F[i].d[1];
+    if constexpr (NV == 5) JWL(i, 4) = JWR(i, 4) = 0.5 * F[i].d[2];
+    const auto& dq = dqm[i];
     JWL(i, 0) -= dq[2] * tl_r;
     JWR(i, 0) += dq[2] * tr_r;
     JWL(i, 1) -= dq[0];
@@ -253,6 +293,16 @@ inline void viscous_flux_compact_jacobian(const Vec<NV>& UL, const Vec<NV>& UR,
       JWR(i, 4) += dq[3];
     }
   }
+}
+template <int NV>
+inline void viscous_flux_compact_jacobian(const Vec<NV>& UL, const Vec<NV>& UR,
+                                          const Gradients& avg_grad, const Vec2& d, const Vec2& n,
+                                          const Gas& g, const ViscosityLaw& visc,
+                                          const SaConstants& sa, Vec<NV>& flux, Mat<NV>& dF_dUL,
+                                          Mat<NV>& dF_dUR) {
+  const Vec<NV> WL = primitive<NV>(UL, g), WR = primitive<NV>(UR, g);
+  Mat<NV> JWL, JWR;
+  viscous_flux_compact_primitive_jacobian<NV>(WL, WR, avg_grad, d, n, g, visc, sa, flux, JWL, JWR);
   dF_dUL = primitive_to_conservative_chain<NV>(JWL, WL, g);
   dF_dUR = primitive_to_conservative_chain<NV>(JWR, WR, g);
 }

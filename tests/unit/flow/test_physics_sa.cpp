@@ -138,6 +138,21 @@ TEST(PhysicsSa, JacobianMatchesFiniteDifferences) {
       // Row-relative 1e-5: Q is a difference of large production/destruction terms, so the
       // cancellation error of the difference quotient is larger than for the fluxes.
       EXPECT_LT(err, 1e-5 * fd.cwiseAbs().maxCoeff() + 1e-12) << "W = " << W.transpose();
+      // Against duals seeded on the five conservative variables through the whole source
+      // (the chain rule of sa_source_jacobian reproduces them to round-off).
+      using D5 = Dual<5>;
+      State<D5, 5> u;
+      for (int k = 0; k < 5; ++k) u[k] = D5::seed(U[k], k);
+      const State<D5, 5> w = to_primitive<D5, 5>(u, g);
+      const D5 mu = visc.mu<D5>(temperature<D5>(w[0], w[3], g));
+      const D5 ad = v == SaVariant::ft2 ? sa_source<SaWithFt2, D5>(w[0], w[4], mu, in, c)
+                                        : sa_source<SaNoFt2, D5>(w[0], w[4], mu, in, c);
+      double ad_max = 0.0, ad_err = 0.0;
+      for (int k = 0; k < 5; ++k) {
+        ad_max = std::max(ad_max, std::abs(ad.d[k]));
+        ad_err = std::max(ad_err, std::abs(ad.d[k] - dq[k]));
+      }
+      EXPECT_LT(ad_err, 1e-12 * ad_max) << "W = " << W.transpose();
     }
     ++tested;
   }
