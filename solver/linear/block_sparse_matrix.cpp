@@ -136,7 +136,9 @@ Eigen::MatrixXd BlockSparseMatrix::to_dense() const {
   return D;
 }
 
-CscMap::CscMap(const BlockSparseMatrix& A) : m_n(A.n_scalar()), m_pattern_id(A.pattern_id()) {
+template <class Index>
+BasicCscMap<Index>::BasicCscMap(const BlockSparseMatrix& A)
+    : m_n(A.n_scalar()), m_pattern_id(A.pattern_id()) {
   const int nb = A.n_rows();
   const int b = A.block_size();
   const int bb = b * b;
@@ -168,7 +170,7 @@ CscMap::CscMap(const BlockSparseMatrix& A) : m_n(A.n_scalar()), m_pattern_id(A.p
       // Block rows are ascending (crow filled in increasing i), so scalar rows are sorted.
       for (int t = cptr[j]; t < cptr[j + 1]; ++t)
         for (int p = 0; p < b; ++p) {
-          m_row[k] = crow[t] * b + p;
+          m_row[k] = static_cast<Index>(crow[t]) * b + p;
           m_map[static_cast<std::size_t>(cslot[t]) * bb + p * b + q] = k;
           ++k;
         }
@@ -176,7 +178,8 @@ CscMap::CscMap(const BlockSparseMatrix& A) : m_n(A.n_scalar()), m_pattern_id(A.p
     }
 }
 
-void CscMap::scatter(const BlockSparseMatrix& A) {
+template <class Index>
+void BasicCscMap<Index>::scatter(const BlockSparseMatrix& A) {
   if (A.pattern_id() != m_pattern_id)
     throw std::invalid_argument(
         "CscMap::scatter: the matrix has a different sparsity pattern than the one analysed");
@@ -184,5 +187,8 @@ void CscMap::scatter(const BlockSparseMatrix& A) {
   const std::size_t nnz = m_map.size();
   for (std::size_t k = 0; k < nnz; ++k) m_val[m_map[k]] = v[k];
 }
+
+template class BasicCscMap<int>;
+template class BasicCscMap<std::int64_t>;
 
 }  // namespace linalg

@@ -84,30 +84,35 @@ class BlockSparseMatrix {
 
 /// Compressed-column scalar form of a BlockSparseMatrix for UMFPACK/KLU (0-based, rows
 /// sorted within each column, no duplicates). Build once per pattern, then `scatter` values.
-class CscMap {
+/// `Index` is the solver's index type: int for KLU (klu_*), std::int64_t for UMFPACK's dl
+/// interface (umfpack_dl_*), so each solver keeps one copy of the pattern.
+template <class Index>
+class BasicCscMap {
  public:
-  CscMap() = default;
+  BasicCscMap() = default;
   /// Computes col_ptr, row_index and the scatter map for the pattern of A.
-  explicit CscMap(const BlockSparseMatrix& A);
+  explicit BasicCscMap(const BlockSparseMatrix& A);
   /// Copies A's values into values() (A must have the pattern this map was built for;
   /// throws std::invalid_argument otherwise). No allocation.
   void scatter(const BlockSparseMatrix& A);
 
-  int n() const { return m_n; }
-  int nnz() const { return static_cast<int>(m_row.size()); }
+  Index n() const { return m_n; }
+  Index nnz() const { return static_cast<Index>(m_row.size()); }
   std::uint64_t pattern_id() const { return m_pattern_id; }
-  const int* col_ptr() const { return m_colptr.data(); }
-  const int* row_index() const { return m_row.data(); }
+  const Index* col_ptr() const { return m_colptr.data(); }
+  const Index* row_index() const { return m_row.data(); }
   const double* values() const { return m_val.data(); }
 
  private:
-  int m_n = 0;
+  Index m_n = 0;
   std::uint64_t m_pattern_id = 0;
-  std::vector<int> m_colptr;
-  std::vector<int> m_row;
+  std::vector<Index> m_colptr;
+  std::vector<Index> m_row;
   std::vector<double> m_val;
-  /// m_val[m_map[k]] = A.values()[k]
+  /// m_val[m_map[k]] = A.values()[k] (positions below 2^31: the constructor checks nnz)
   std::vector<int> m_map;
 };
+using CscMap = BasicCscMap<int>;
+using CscMap64 = BasicCscMap<std::int64_t>;
 
 }  // namespace linalg

@@ -97,13 +97,11 @@ class UmfpackSolver final : public LinearSolver {
  private:
   void free_numeric();
   void free_symbolic();
-  CscMap m_csc;
   /// The pattern with 64-bit indices for UMFPACK's dl interface. The di interface (32-bit
   /// integers, also for its memory counts) failed the first factorization of the NACA 0012
   /// 225x65 grid split twice (229,376 cells, 1.15 M unknowns) with UMFPACK_ERROR_out_of_memory
   /// while 19 GB were free; the dl one factors it in about 8 GB.
-  std::vector<std::int64_t> m_colptr;
-  std::vector<std::int64_t> m_row;
+  CscMap64 m_csc;
   void* m_symbolic = nullptr;
   void* m_numeric = nullptr;
   std::vector<double> m_control;

@@ -24,7 +24,7 @@ static_assert(std::is_same_v<SuiteSparse_long, std::int64_t>,
 
 namespace {
 
-std::string umfpack_status_name(int status) {
+std::string umfpack_status_name(std::int64_t status) {
   switch (status) {
     case UMFPACK_OK:
       return "UMFPACK_OK";
@@ -84,7 +84,8 @@ std::string klu_status_name(int status) {
   throw LinearSolverError(who + ": " + what);
 }
 
-void check_pattern(const CscMap& csc, const BlockSparseMatrix& A, const char* who) {
+template <class Index>
+void check_pattern(const BasicCscMap<Index>& csc, const BlockSparseMatrix& A, const char* who) {
   if (csc.n() == 0 && csc.pattern_id() == 0) fail(who, "factorize() called before analyze()");
   if (A.pattern_id() != csc.pattern_id())
     fail(who, "the matrix pattern differs from the analysed one; call analyze() again");
@@ -149,16 +150,14 @@ void UmfpackSolver::analyze(const BlockSparseMatrix& A) {
   free_numeric();
   free_symbolic();
   if (A.n_scalar() <= 0) fail("UMFPACK analyze", "empty matrix");
-  m_csc = CscMap(A);
+  m_csc = CscMap64(A);
   m_csc.scatter(A);
-  m_colptr.assign(m_csc.col_ptr(), m_csc.col_ptr() + m_csc.n() + 1);
-  m_row.assign(m_csc.row_index(), m_csc.row_index() + m_csc.nnz());
   const auto status =
-      umfpack_dl_symbolic(m_csc.n(), m_csc.n(), m_colptr.data(), m_row.data(), m_csc.values(),
+      umfpack_dl_symbolic(m_csc.n(), m_csc.n(), m_csc.col_ptr(), m_csc.row_index(), m_csc.values(),
                           &m_symbolic, m_control.data(), m_info.data());
   if (status != UMFPACK_OK) {
     m_symbolic = nullptr;
-    fail("UMFPACK umfpack_dl_symbolic", umfpack_status_name(static_cast<int>(status)));
+    fail("UMFPACK umfpack_dl_symbolic", umfpack_status_name(status));
   }
   ++m_stats.n_analyses;
   m_stats.n_factorizations = 0;
@@ -198,18 +197,18 @@ void UmfpackSolver::factorize(const BlockSparseMatrix& A) {
   check_pattern(m_csc, A, "UMFPACK factorize");
   m_csc.scatter(A);
   free_numeric();
-  const auto status = umfpack_dl_numeric(m_colptr.data(), m_row.data(), m_csc.values(), m_symbolic,
-                                         &m_numeric, m_control.data(), m_info.data());
+  const auto status = umfpack_dl_numeric(m_csc.col_ptr(), m_csc.row_index(), m_csc.values(),
+                                         m_symbolic, &m_numeric, m_control.data(), m_info.data());
   if (status != UMFPACK_OK) {
     free_numeric();
-    std::string what = umfpack_status_name(static_cast<int>(status));
+    std::string what = umfpack_status_name(status);
     if (status == UMFPACK_ERROR_out_of_memory) {
       char buf[200];
       std::snprintf(buf, sizeof buf,
-                    " (the analysis estimated a peak of %.1f GB for %d unknowns; use "
+                    " (the analysis estimated a peak of %.1f GB for %lld unknowns; use "
                     "linear_solver = \"schwarz\" with more schwarz_parts, or \"ilu0\")",
                     m_info[UMFPACK_PEAK_MEMORY_ESTIMATE] * m_info[UMFPACK_SIZE_OF_UNIT] / 1e9,
-                    m_csc.n());
+                    static_cast<long long>(m_csc.n()));
       what += buf;
     }
     fail("UMFPACK umfpack_dl_numeric", what);
@@ -221,10 +220,10 @@ void UmfpackSolver::factorize(const BlockSparseMatrix& A) {
 
 void UmfpackSolver::solve(const double* b, double* x) {
   if (!m_numeric) fail("UMFPACK solve", "solve() called before a successful factorize()");
-  const auto status = umfpack_dl_solve(UMFPACK_A, m_colptr.data(), m_row.data(), m_csc.values(), x,
-                                       b, m_numeric, m_control.data(), m_info.data());
-  if (status != UMFPACK_OK)
-    fail("UMFPACK umfpack_dl_solve", umfpack_status_name(static_cast<int>(status)));
+  const auto status =
+      umfpack_dl_solve(UMFPACK_A, m_csc.col_ptr(), m_csc.row_index(), m_csc.values(), x, b,
+                       m_numeric, m_control.data(), m_info.data());
+  if (status != UMFPACK_OK) fail("UMFPACK umfpack_dl_solve", umfpack_status_name(status));
 }
 
 // --- KLU -------------------------------------------------------------------------------------
