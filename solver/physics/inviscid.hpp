@@ -93,6 +93,29 @@ struct PrimitiveJumps {
   S rho, u, v, p, nt;
 };
 
+/// Roe averages of two primitive states (W: State<S, NV> or Vec<NV>) from sL, sR = sqrt(rho),
+/// the weight wl = sL/(sL + sR) and the total enthalpies HL, HR, and the jumps W_R - W_L.
+template <class S, int NV, class W>
+inline void roe_averages_t(const W& WL, const W& WR, const S& sL, const S& sR, const S& wl,
+                           const S& HL, const S& HR, RoeAverages<S>& a, PrimitiveJumps<S>& j) {
+  const S wr = 1.0 - wl;
+  a.rho = sL * sR;
+  a.u = wl * WL[1] + wr * WR[1];
+  a.v = wl * WL[2] + wr * WR[2];
+  a.H = wl * HL + wr * HR;
+  j.rho = WR[0] - WL[0];
+  j.u = WR[1] - WL[1];
+  j.v = WR[2] - WL[2];
+  j.p = WR[3] - WL[3];
+  if constexpr (NV == 5) {
+    a.nt = wl * WL[4] + wr * WR[4];
+    j.nt = WR[4] - WL[4];
+  } else {
+    a.nt = S(0.0);
+    j.nt = S(0.0);
+  }
+}
+
 /// Wave speeds of the Roe-averaged state: sound speed, normal and relative velocity, the
 /// absolute eigenvalues with Harten's fix on the acoustic ones, and Rieper's factor z (1 when
 /// the low-Mach fix is off).
@@ -216,24 +239,9 @@ inline State<S, NV> roe_flux_t(const State<S, NV>& UL, const State<S, NV>& UR, c
   // Roe averages and jumps.
   const S sL = sqrt(WL[0]), sR = sqrt(WR[0]);
   const S wl = sL / (sL + sR);
-  const S wr = 1.0 - wl;
   RoeAverages<S> a;
-  a.rho = sL * sR;
-  a.u = wl * WL[1] + wr * WR[1];
-  a.v = wl * WL[2] + wr * WR[2];
-  a.H = wl * HL + wr * HR;
   PrimitiveJumps<S> j;
-  j.rho = WR[0] - WL[0];
-  j.u = WR[1] - WL[1];
-  j.v = WR[2] - WL[2];
-  j.p = WR[3] - WL[3];
-  if constexpr (NV == 5) {
-    a.nt = wl * WL[4] + wr * WR[4];
-    j.nt = WR[4] - WL[4];
-  } else {
-    a.nt = S(0.0);
-    j.nt = S(0.0);
-  }
+  roe_averages_t<S, NV>(WL, WR, sL, sR, wl, HL, HR, a, j);
   const State<S, NV> D = roe_dissipation_t<S, S, NV>(a, roe_waves_t<S>(a, f, g, opt), j, f);
   for (int k = 0; k < NV; ++k) F[k] -= 0.5 * D[k];
   return F;
@@ -441,25 +449,13 @@ inline void roe_flux_primitive_jacobian(const Vec<NV>& UL, const Vec<NV>& UR, co
   aR(3, 3) = wr * kh / WR[0];
 
   RoeAverages<double> av;
-  av.rho = sL * sR;
-  av.u = wl * WL[1] + wr * WR[1];
-  av.v = wl * WL[2] + wr * WR[2];
-  av.H = wl * HL + wr * HR;
   PrimitiveJumps<double> j;
-  j.rho = WR[0] - WL[0];
-  j.u = WR[1] - WL[1];
-  j.v = WR[2] - WL[2];
-  j.p = WR[3] - WL[3];
+  roe_averages_t<double, NV>(WL, WR, sL, sR, wl, HL, HR, av, j);
   if constexpr (NV == 5) {
-    av.nt = wl * WL[4] + wr * WR[4];
-    j.nt = WR[4] - WL[4];
     aL(4, 0) = (WL[4] - WR[4]) * wl_rL;
     aR(4, 0) = (WL[4] - WR[4]) * wl_rR;
     aL(4, 4) = wl;
     aR(4, 4) = wr;
-  } else {
-    av.nt = 0.0;
-    j.nt = 0.0;
   }
   // dD/da by duals seeded on the averages (jumps plain numbers); the waves depend on (u~, v~, H~)
   // alone, so they run with those three directions and are then placed among the NV.

@@ -53,7 +53,9 @@ void BM_RoeFlux(benchmark::State& st) {
 }
 BENCHMARK(BM_RoeFlux);
 
-void BM_RoeFluxJacobian(benchmark::State& st) {
+/// Times a Roe Jacobian function `jac(UL, UR, f, g, opt, F, JL, JR)` over the samples.
+template <class Jac>
+void roe_jacobian_loop(benchmark::State& st, Jac&& jac) {
   const Gas g = gas();
   const auto s = samples(g);
   const RoeOptions opt;
@@ -62,26 +64,17 @@ void BM_RoeFluxJacobian(benchmark::State& st) {
   std::size_t i = 0;
   for (auto _ : st) {
     const Sample& x = s[i++ & 255];
-    roe_flux_jacobian<5>(x.UL, x.UR, x.f, g, opt, F, JL, JR);
+    jac(x.UL, x.UR, x.f, g, opt, F, JL, JR);
     benchmark::DoNotOptimize(JL.data());
     benchmark::DoNotOptimize(JR.data());
   }
 }
+void BM_RoeFluxJacobian(benchmark::State& st) {
+  roe_jacobian_loop(st, roe_flux_jacobian<5>);
+}
 BENCHMARK(BM_RoeFluxJacobian);
-
 void BM_RoeFluxJacobianAllDual(benchmark::State& st) {
-  const Gas g = gas();
-  const auto s = samples(g);
-  const RoeOptions opt;
-  Vec<5> F;
-  Mat<5> JL, JR;
-  std::size_t i = 0;
-  for (auto _ : st) {
-    const Sample& x = s[i++ & 255];
-    roe_flux_jacobian_ad<5>(x.UL, x.UR, x.f, g, opt, F, JL, JR);
-    benchmark::DoNotOptimize(JL.data());
-    benchmark::DoNotOptimize(JR.data());
-  }
+  roe_jacobian_loop(st, roe_flux_jacobian_ad<5>);
 }
 BENCHMARK(BM_RoeFluxJacobianAllDual);
 
@@ -100,7 +93,9 @@ void BM_HllcFluxJacobian(benchmark::State& st) {
 }
 BENCHMARK(BM_HllcFluxJacobian);
 
-void BM_ViscousCompactJacobian(benchmark::State& st) {
+/// Times a compact viscous Jacobian function (signature of viscous_flux_compact_jacobian).
+template <class Jac>
+void viscous_jacobian_loop(benchmark::State& st, Jac&& jac) {
   const Gas g = gas();
   const auto s = samples(g);
   ViscosityLaw visc;
@@ -112,31 +107,17 @@ void BM_ViscousCompactJacobian(benchmark::State& st) {
   std::size_t i = 0;
   for (auto _ : st) {
     const Sample& x = s[i++ & 255];
-    viscous_flux_compact_jacobian<5>(x.UL, x.UR, avg, Vec2(0.01, 0.002), x.f.n, g, visc, sa, F, JL,
-                                     JR);
+    jac(x.UL, x.UR, avg, Vec2(0.01, 0.002), x.f.n, g, visc, sa, F, JL, JR);
     benchmark::DoNotOptimize(JL.data());
     benchmark::DoNotOptimize(JR.data());
   }
 }
+void BM_ViscousCompactJacobian(benchmark::State& st) {
+  viscous_jacobian_loop(st, viscous_flux_compact_jacobian<5>);
+}
 BENCHMARK(BM_ViscousCompactJacobian);
-
 void BM_ViscousCompactJacobianAllDual(benchmark::State& st) {
-  const Gas g = gas();
-  const auto s = samples(g);
-  ViscosityLaw visc;
-  visc.mu_inf = 1e-5;
-  const SaConstants sa;
-  Gradients avg = Gradients::Constant(0.1);
-  Vec<5> F;
-  Mat<5> JL, JR;
-  std::size_t i = 0;
-  for (auto _ : st) {
-    const Sample& x = s[i++ & 255];
-    viscous_flux_compact_jacobian_ad<5>(x.UL, x.UR, avg, Vec2(0.01, 0.002), x.f.n, g, visc, sa, F,
-                                        JL, JR);
-    benchmark::DoNotOptimize(JL.data());
-    benchmark::DoNotOptimize(JR.data());
-  }
+  viscous_jacobian_loop(st, viscous_flux_compact_jacobian_ad<5>);
 }
 BENCHMARK(BM_ViscousCompactJacobianAllDual);
 
