@@ -712,32 +712,27 @@ void FiniteVolume::jacobian_t(const double* U, linalg::BlockSparseMatrix& J) {
       const Vec<NV> UL = Eigen::Map<const Vec<NV>>(U + static_cast<std::size_t>(L) * NV);
       const Vec<NV> UR = Eigen::Map<const Vec<NV>>(U + static_cast<std::size_t>(Rc) * NV);
       const FaceMotion fm{n, m_face_speed[f] / len};
+      const Vec<NV> WL = primitive<NV>(UL, m_gas), WR = primitive<NV>(UR, m_gas);
       Vec<NV> F, Fv;
       Mat<NV> dL, dR, vL, vR;
-      if (m_num.flux == InviscidScheme::roe) {
-        // Roe and viscous Jacobians in the primitive variables, one chain rule to U.
-        const Vec<NV> WL = primitive<NV>(UL, m_gas), WR = primitive<NV>(UR, m_gas);
+      // Roe's Jacobians come in the primitive variables and take the viscous ones before the one
+      // chain rule to U; HLLC's come in U.
+      const bool roe = m_num.flux == InviscidScheme::roe;
+      if (roe)
         roe_flux_primitive_jacobian<NV>(UL, UR, WL, WR, fm, m_gas, m_num.roe, F, dL, dR);
-        if (ctx.viscous) {
-          const Gradients avg = 0.5 * (gradient_block(gL, NV) + gradient_block(gR, NV));
-          viscous_flux_compact_primitive_jacobian<NV>(
-              WL, WR, avg, m_mesh.cell_centroid[Rc] - m_mesh.cell_centroid[L], n, m_gas, m_visc,
-              m_flow.sa, Fv, vL, vR);
-          dL -= vL;
-          dR -= vR;
-        }
+      else
+        inviscid_flux_jacobian<NV>(m_num.flux, UL, UR, fm, m_gas, m_num.roe, F, dL, dR);
+      if (ctx.viscous) {
+        const Gradients avg = 0.5 * (gradient_block(gL, NV) + gradient_block(gR, NV));
+        viscous_flux_compact_primitive_jacobian<NV>(
+            WL, WR, avg, m_mesh.cell_centroid[Rc] - m_mesh.cell_centroid[L], n, m_gas, m_visc,
+            m_flow.sa, Fv, vL, vR);
+        dL -= roe ? vL : primitive_to_conservative_chain<NV>(vL, WL, m_gas);
+        dR -= roe ? vR : primitive_to_conservative_chain<NV>(vR, WR, m_gas);
+      }
+      if (roe) {
         dL = primitive_to_conservative_chain<NV>(dL, WL, m_gas);
         dR = primitive_to_conservative_chain<NV>(dR, WR, m_gas);
-      } else {
-        inviscid_flux_jacobian<NV>(m_num.flux, UL, UR, fm, m_gas, m_num.roe, F, dL, dR);
-        if (ctx.viscous) {
-          const Gradients avg = 0.5 * (gradient_block(gL, NV) + gradient_block(gR, NV));
-          viscous_flux_compact_jacobian<NV>(UL, UR, avg,
-                                            m_mesh.cell_centroid[Rc] - m_mesh.cell_centroid[L], n,
-                                            m_gas, m_visc, m_flow.sa, Fv, vL, vR);
-          dL -= vL;
-          dR -= vR;
-        }
       }
       for (int i = 0; i < NV; ++i)
         for (int k = 0; k < NV; ++k) {
