@@ -712,7 +712,9 @@ void FiniteVolume::jacobian_t(const double* U, linalg::BlockSparseMatrix& J) {
       const Vec<NV> UL = Eigen::Map<const Vec<NV>>(U + static_cast<std::size_t>(L) * NV);
       const Vec<NV> UR = Eigen::Map<const Vec<NV>>(U + static_cast<std::size_t>(Rc) * NV);
       const FaceMotion fm{n, m_face_speed[f] / len};
-      const Vec<NV> WL = primitive<NV>(UL, m_gas), WR = primitive<NV>(UR, m_gas);
+      // The cells' primitives, computed by prepare_gradients above (the first NV of m_qc's NG).
+      const Vec<NV> WL = Eigen::Map<const Vec<NV>>(m_qc.data() + static_cast<std::size_t>(L) * NG);
+      const Vec<NV> WR = Eigen::Map<const Vec<NV>>(m_qc.data() + static_cast<std::size_t>(Rc) * NG);
       Vec<NV> F, Fv;
       Mat<NV> dL, dR, vL, vR;
       // Roe's Jacobians come in the primitive variables and take the viscous ones before the one
