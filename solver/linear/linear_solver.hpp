@@ -26,6 +26,14 @@ class LinearSolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A LinearSolverError from a lack of resources (the factorization ran out of memory, or the
+/// problem exceeds the library's index range): the same matrix at another CFL or time step will
+/// not fit either, so callers stop instead of retrying.
+class LinearSolverResourceError : public LinearSolverError {
+ public:
+  using LinearSolverError::LinearSolverError;
+};
+
 /// Figures of the last factorization (for logs and benchmarks).
 struct FactorStats {
   double nnz_factors = 0;    ///< stored nonzeros of L + U (scalar)

@@ -84,6 +84,11 @@ std::string klu_status_name(int status) {
   throw LinearSolverError(who + ": " + what);
 }
 
+/// The same for a lack of memory or index range (LinearSolverResourceError).
+[[noreturn]] void fail_resource(const std::string& who, const std::string& what) {
+  throw LinearSolverResourceError(who + ": " + what);
+}
+
 template <class Index>
 void check_pattern(const BasicCscMap<Index>& csc, const BlockSparseMatrix& A, const char* who) {
   if (csc.n() == 0 && csc.pattern_id() == 0) fail(who, "factorize() called before analyze()");
@@ -157,6 +162,8 @@ void UmfpackSolver::analyze(const BlockSparseMatrix& A) {
                           &m_symbolic, m_control.data(), m_info.data());
   if (status != UMFPACK_OK) {
     m_symbolic = nullptr;
+    if (status == UMFPACK_ERROR_out_of_memory)
+      fail_resource("UMFPACK umfpack_dl_symbolic", umfpack_status_name(status));
     fail("UMFPACK umfpack_dl_symbolic", umfpack_status_name(status));
   }
   ++m_stats.n_analyses;
@@ -210,6 +217,7 @@ void UmfpackSolver::factorize(const BlockSparseMatrix& A) {
                     m_info[UMFPACK_PEAK_MEMORY_ESTIMATE] * m_info[UMFPACK_SIZE_OF_UNIT] / 1e9,
                     static_cast<long long>(m_csc.n()));
       what += buf;
+      fail_resource("UMFPACK umfpack_dl_numeric", what);
     }
     fail("UMFPACK umfpack_dl_numeric", what);
   }
@@ -256,7 +264,12 @@ void KluSolver::analyze(const BlockSparseMatrix& A) {
   // klu_analyze takes non-const pointers but does not modify the pattern.
   m_impl->symbolic = klu_analyze(m_csc.n(), const_cast<int*>(m_csc.col_ptr()),
                                  const_cast<int*>(m_csc.row_index()), &m_impl->common);
-  if (!m_impl->symbolic) fail("KLU klu_analyze", klu_status_name(m_impl->common.status));
+  if (!m_impl->symbolic) {
+    const int st = m_impl->common.status;
+    if (st == KLU_OUT_OF_MEMORY || st == KLU_TOO_LARGE)
+      fail_resource("KLU klu_analyze", klu_status_name(st));
+    fail("KLU klu_analyze", klu_status_name(st));
+  }
   ++m_stats.n_analyses;
   m_stats.n_factorizations = 0;
 }
@@ -285,6 +298,8 @@ void KluSolver::factorize(const BlockSparseMatrix& A) {
     if (!m_impl->numeric || c->status != KLU_OK) {
       if (m_impl->numeric) klu_free_numeric(&m_impl->numeric, c);
       m_impl->numeric = nullptr;
+      if (c->status == KLU_OUT_OF_MEMORY || c->status == KLU_TOO_LARGE)
+        fail_resource("KLU klu_factor", klu_status_name(c->status));
       fail("KLU klu_factor", klu_status_name(c->status));
     }
     ++m_full;

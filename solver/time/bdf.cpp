@@ -38,12 +38,14 @@ TimeOptions TimeOptions::parse(core::Section s) {
 }
 
 BdfIntegrator::BdfIntegrator(FiniteVolume& fv, mesh::Mesh2D& mesh, TimeOptions options,
-                             std::vector<std::string> wall_tags)
+                             std::vector<std::string> wall_tags,
+                             std::unique_ptr<linalg::LinearSolver> preconditioner)
     : m_fv(fv),
       m_mesh(mesh),
       m_opt(std::move(options)),
       m_wall_tags(std::move(wall_tags)),
-      m_newton(fv, m_opt.newton) {
+      m_newton(preconditioner ? NewtonKrylovSolver(fv, m_opt.newton, std::move(preconditioner))
+                              : NewtonKrylovSolver(fv, m_opt.newton)) {
   if (m_opt.scheme != "bdf1" && m_opt.scheme != "bdf2")
     throw std::invalid_argument("time integrator: scheme must be bdf1 or bdf2, got " +
                                 m_opt.scheme);
@@ -140,6 +142,10 @@ bool BdfIntegrator::attempt(double dt, const MotionFunction& motion, BdfStepRepo
           "its first value)",
           r.iterations, r.relative_drop);
     }
+  } catch (const SteadyResourceError& e) {
+    ok = false;
+    why = e.what();
+    m_resource_failure = true;
   } catch (const std::exception& e) {
     ok = false;
     why = e.what();
@@ -216,11 +222,18 @@ BdfStepReport BdfIntegrator::step(double dt, const MotionFunction& motion) {
     if (depth < forced) return advance(0.5 * h, depth + 1) && advance(0.5 * h, depth + 1);
     ++rep.substeps;
     if (attempt(h, motion, rep, why)) return true;
-    if (depth >= forced + m_opt.max_halvings) return false;
+    // Out of memory: a shorter step has the same matrix pattern and fill.
+    if (m_resource_failure || depth >= forced + m_opt.max_halvings) return false;
     return advance(0.5 * h, depth + 1) && advance(0.5 * h, depth + 1);
   };
+  m_resource_failure = false;
   if (!advance(dt, 0)) {
     diagnose_failure(why);
+    if (m_resource_failure)
+      throw BdfStepError(fmt::format(
+          "time step from t = {:.6g} (dt = {:.3g}) failed for lack of resources, which no "
+          "halving changes; the state is kept at t = {:.6g}; reason: {}",
+          t_start, dt, m_lv.time, why));
     throw BdfStepError(
         fmt::format("time step from t = {:.6g} (dt = {:.3g}) failed after {} halvings; the state "
                     "is kept at t = {:.6g}; last reason: {}",

@@ -104,8 +104,10 @@ class BdfIntegrator {
  public:
   /// `mesh` is the mesh the FiniteVolume was built on (its nodes are moved here); both must
   /// outlive the integrator. `wall_tags` are recomputed for the wall distance after motion.
+  /// `preconditioner` replaces the Newton solver's options.newton.linear_solver when given.
   BdfIntegrator(FiniteVolume& fv, mesh::Mesh2D& mesh, TimeOptions options,
-                std::vector<std::string> wall_tags);
+                std::vector<std::string> wall_tags,
+                std::unique_ptr<linalg::LinearSolver> preconditioner = nullptr);
 
   /// Start from U0 at t0 on the current mesh (first step will be BDF1).
   void initialize(double t0, const Eigen::VectorXd& U0);
@@ -155,6 +157,7 @@ class BdfIntegrator {
   SteadyMonitor m_monitor;
   BdfLevels m_lv;
   std::optional<FailedAttempt> m_failure;
+  bool m_resource_failure = false;  ///< the last step failed for lack of memory (no halving)
   // workspace
   std::vector<mesh::Vec2> m_x_new, m_face_velocity;
   std::vector<double> m_swept, m_grid_flux, m_area_now;

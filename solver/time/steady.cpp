@@ -384,6 +384,15 @@ NewtonKrylovSolver::NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions opt
           {.schwarz_parts = m_opt.schwarz_parts, .schwarz_overlap = m_opt.schwarz_overlap})),
       m_gmres(gmres_options(m_opt)) {}
 
+NewtonKrylovSolver::NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options,
+                                       std::unique_ptr<linalg::LinearSolver> preconditioner)
+    : m_sys(system),
+      m_opt(std::move(options)),
+      m_prec(std::move(preconditioner)),
+      m_gmres(gmres_options(m_opt)) {
+  if (!m_prec) throw std::invalid_argument("NewtonKrylovSolver: the preconditioner is null");
+}
+
 bool NewtonKrylovSolver::evaluate(const Eigen::VectorXd& U, const TimeTerm* time,
                                   Eigen::VectorXd& F, Eigen::VectorXd& R, std::string* where) {
   m_sys.residual(U, R);
@@ -610,6 +619,14 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
         hist.cfl_at_factorization = cfl;
         hist.time_scale_at_factorization = time_scale;
         hist.steps_since_factorization = 0;
+      } catch (const linalg::LinearSolverResourceError& e) {
+        // Out of memory: a smaller CFL gives a matrix of the same pattern and fill.
+        hist.have_factorization = false;
+        throw SteadyResourceError(std::string("steady solver: step ") +
+                                  std::to_string(res.iterations + 1) +
+                                  ": the preconditioner factorization failed for lack of "
+                                  "resources, which no retry at a smaller CFL changes: " +
+                                  e.what());
       } catch (const linalg::LinearSolverError& e) {
         hist.have_factorization = false;
         failure = std::string("preconditioner factorization failed: ") + e.what();

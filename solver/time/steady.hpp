@@ -183,6 +183,14 @@ class SteadySolverError : public std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+/// A SteadySolverError from a lack of resources (the preconditioner's factorization ran out of
+/// memory: linalg::LinearSolverResourceError). Thrown at once, without the retries at smaller
+/// CFL, and not worth a smaller time step either.
+class SteadyResourceError : public SteadySolverError {
+ public:
+  using SteadySolverError::SteadySolverError;
+};
+
 /// The linear time term of F(U) = c .* U + g + R(U); both vectors have n_unknowns() entries
 /// (cell-major, like U). Empty vectors mean zero.
 struct TimeTerm {
@@ -315,6 +323,9 @@ class NewtonKrylovSolver {
  public:
   /// Throws std::invalid_argument for an unknown linear solver name (listing the allowed ones).
   NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options);
+  /// The same with a given preconditioner in place of options.linear_solver's (not null).
+  NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options,
+                     std::unique_ptr<linalg::LinearSolver> preconditioner);
 
   /// Solves F(U) = c .* U + g + R(U) = 0 from the initial guess U (updated in place; on an
   /// exception U holds the last accepted state). `time` may be null (steady: F = R).

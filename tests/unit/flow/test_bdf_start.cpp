@@ -9,6 +9,7 @@
 
 #include "mesh/structured.hpp"
 #include "solver/time/bdf.hpp"
+#include "tests/unit/flow/failing_preconditioner.hpp"
 #include "tests/unit/flow/flow_case.hpp"
 
 namespace {
@@ -74,4 +75,37 @@ TEST(BdfStart, WithoutTheOptionTheFirstStepIsTriedWhole) {
   whole.initialize(0.0, initial(*a));
   EXPECT_EQ(whole.step(0.08, {}).substeps, 1);
   EXPECT_EQ(whole.time(), 0.08);
+}
+
+// A step whose factorization runs out of memory is not halved (a shorter step has the same
+// matrix pattern and fill): one attempt, an error that says so, the state kept. A plain
+// factorization failure is halved max_halvings times first.
+TEST(BdfStart, OutOfMemoryIsNotHalved) {
+  for (const bool resource : {true, false}) {
+    auto a = make();
+    const Eigen::VectorXd U0 = initial(*a);
+    flow::TimeOptions o = options(0);
+    o.max_halvings = 2;
+    o.newton.max_retries = 0;
+    auto prec = std::make_unique<flow::ftest::FailingPreconditioner>(resource, -1);
+    flow::ftest::FailingPreconditioner& p = *prec;
+    flow::BdfIntegrator integ(*a->fv, a->mesh, o, {}, std::move(prec));
+    integ.initialize(0.0, U0);
+    std::string msg;
+    try {
+      integ.step(o.dt, {});
+    } catch (const flow::BdfStepError& e) {
+      msg = e.what();
+    }
+    if (resource) {
+      EXPECT_EQ(p.calls(), 1);
+      EXPECT_NE(msg.find("failed for lack of resources, which no halving changes"),
+                std::string::npos)
+          << msg;
+    } else {
+      EXPECT_EQ(p.calls(), 3);  // dt, then dt/2 and dt/4 (the first half fails, ending the step)
+      EXPECT_NE(msg.find("failed after 2 halvings"), std::string::npos) << msg;
+    }
+    EXPECT_TRUE(same_bits(integ.levels().U, U0));
+  }
 }

@@ -15,11 +15,13 @@
 #include <cmath>
 #include <cstdio>
 #include <limits>
+#include <memory>
 #include <string>
 #include <vector>
 
 #include "solver/core/config.hpp"
 #include "solver/time/steady.hpp"
+#include "tests/unit/flow/failing_preconditioner.hpp"
 
 namespace {
 
@@ -407,6 +409,48 @@ TEST(TimeSteady, PersistentNanGivesClearError) {
       << msg;
   EXPECT_NE(msg.find("non-finite residual at cell 3, equation 1 (Eq1)"), std::string::npos) << msg;
   EXPECT_EQ(U, U0);  // the last accepted state is kept
+}
+
+// A factorization that fails for lack of memory stops the solve at once: a smaller CFL has the
+// same pattern and fill. Other factorization failures cut the CFL and retry.
+TEST(TimeSteady, OutOfMemoryInTheFactorizationStopsWithoutRetries) {
+  CdrSystem s(48);
+  const Eigen::VectorXd U0 = s.initial();
+  flow::SteadyOptions o;
+  o.max_retries = 4;
+  {
+    auto prec = std::make_unique<flow::ftest::FailingPreconditioner>(true, -1);
+    flow::ftest::FailingPreconditioner& p = *prec;
+    flow::NewtonKrylovSolver solver(s, o, std::move(prec));
+    Eigen::VectorXd U = U0;
+    bool resource = false;
+    std::string msg;
+    try {
+      solver.solve(U);
+    } catch (const flow::SteadyResourceError& e) {
+      resource = true;
+      msg = e.what();
+    }
+    EXPECT_TRUE(resource);
+    EXPECT_EQ(p.calls(), 1);
+    EXPECT_NE(msg.find("step 1: the preconditioner factorization failed for lack of resources"),
+              std::string::npos)
+        << msg;
+    EXPECT_NE(msg.find("UMFPACK_ERROR_out_of_memory"), std::string::npos) << msg;
+    EXPECT_EQ(U, U0);
+  }
+  {
+    // The same count of plain failures: retried at smaller CFL, then converged.
+    auto prec = std::make_unique<flow::ftest::FailingPreconditioner>(false, 2);
+    flow::ftest::FailingPreconditioner& p = *prec;
+    flow::NewtonKrylovSolver solver(s, o, std::move(prec));
+    Eigen::VectorXd U = U0;
+    const auto res = solver.solve(U);
+    EXPECT_EQ(res.failed_steps, 2);
+    EXPECT_GE(p.calls(), 3);
+    EXPECT_TRUE(res.converged);
+  }
+  EXPECT_THROW(flow::NewtonKrylovSolver(s, o, nullptr), std::invalid_argument);
 }
 
 TEST(TimeSteady, InadmissibleUpdateIsUnderRelaxedOrRejected) {
