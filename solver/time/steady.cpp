@@ -56,6 +56,9 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   d.gmres_density_check_iterations = 10;
   d.line_search = 4;
   d.refactor_interval = 50;
+  // Off here: the unsteady runs' documented results were measured without it (the time term's
+  // diagonal already dominates lambda / CFL there).
+  d.refactor_cfl_saturation = 0.0;
   return d;
 }
 
@@ -164,6 +167,11 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
   o.refactor_cfl_ratio =
       s.number("refactor_cfl_ratio", d.refactor_cfl_ratio, Range::at_least(1.0),
                "refactor the preconditioner when the CFL changed by more than this factor");
+  o.refactor_cfl_saturation = s.number(
+      "refactor_cfl_saturation", d.refactor_cfl_saturation, Range::at_least(0.0),
+      "CFL above which a change of the CFL no longer triggers a refactorization (the "
+      "pseudo-time diagonal lambda/CFL is then negligible against the Jacobian's); 0 = every "
+      "change by more than refactor_cfl_ratio refactors");
   o.refactor_interval =
       static_cast<int>(s.integer("refactor_interval", d.refactor_interval, Range::closed(1, 1e9),
                                  "refactor the preconditioner at least every this many steps"));
@@ -203,8 +211,12 @@ bool refactor_due(const RefactorHistory& h, double cfl, const SteadyOptions& o, 
   if (std::abs(time_scale - h.time_scale_at_factorization) >
       1e-9 * std::max(std::abs(time_scale), std::abs(h.time_scale_at_factorization)))
     return true;
-  const double ratio =
-      cfl > h.cfl_at_factorization ? cfl / h.cfl_at_factorization : h.cfl_at_factorization / cfl;
+  // Above the saturation CFL the pseudo-time diagonal (lambda / CFL) is too small against the
+  // Jacobian's to change the preconditioner: CFLs beyond it count as equal.
+  const double cap = o.refactor_cfl_saturation > 0.0 ? o.refactor_cfl_saturation
+                                                     : std::numeric_limits<double>::infinity();
+  const double c1 = std::min(cfl, cap), c0 = std::min(h.cfl_at_factorization, cap);
+  const double ratio = c1 > c0 ? c1 / c0 : c0 / c1;
   if (ratio > o.refactor_cfl_ratio) return true;
   if (h.steps_since_factorization >= o.refactor_interval) return true;
   if (!h.last_gmres_converged || h.last_gmres_iterations > o.refactor_gmres_iterations) return true;

@@ -76,7 +76,7 @@
 /// Refactorization policy (deterministic: a pure function of the iteration history, see
 /// refactor_due()): the preconditioner is refactored at the first step and after a failed
 /// step; when CFL_n / CFL_f or CFL_f / CFL_n exceeds `refactor_cfl_ratio` (CFL_f = CFL of the
-/// last factorization); when `refactor_interval` steps have passed since the last one; and when
+/// last factorization; both taken at most `refactor_cfl_saturation`); when `refactor_interval` steps have passed since the last one; and when
 /// the previous GMRES solve needed more than `refactor_gmres_iterations` iterations or did not
 /// converge.
 ///
@@ -154,6 +154,11 @@ struct SteadyOptions {
   /// remainder F(U + dU) - (F + A dU) of its density rows exceeds the check's goal.
   bool gmres_density_check_remainder = false;
   double refactor_cfl_ratio = 2.0;     ///< refactor when CFL changed by more than this factor
+  /// CFL above which CFL changes no longer trigger a refactorization: the ratio test compares
+  /// min(CFL, saturation) (0 = off). At CFL 1e6 the pseudo-time diagonal lambda/CFL is 1e-6 of
+  /// the spectral radius; TMR NACA 0012 225x65, alpha = 10: 33 -> 25 factorizations, the same
+  /// 60 steps; 1e4 cost the NACA 4412 case 80 more steps (docs/numerics-steady.md, section 3).
+  double refactor_cfl_saturation = 1e6;
   int refactor_interval = 5;           ///< refactor at least every this many steps
   int refactor_gmres_iterations = 25;  ///< refactor after a solve needing more iterations
   /// Keep the factorization and the policy history from one solve() to the next (time steps);

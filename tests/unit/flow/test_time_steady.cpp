@@ -543,6 +543,19 @@ TEST(TimeSteadyPolicy, RefactorDueIsAPureFunctionOfTheHistory) {
   h.last_gmres_converged = true;
   h.last_step_failed = true;
   EXPECT_TRUE(flow::refactor_due(h, 10.0, o));
+  h.last_step_failed = false;
+  // Saturation: CFLs above it count as equal in the ratio test.
+  o.refactor_cfl_saturation = 1e4;
+  h.cfl_at_factorization = 2e4;
+  EXPECT_FALSE(flow::refactor_due(h, 1e9, o));
+  EXPECT_FALSE(flow::refactor_due(h, 5.01e3, o));
+  EXPECT_TRUE(flow::refactor_due(h, 4.99e3, o));
+  h.cfl_at_factorization = 3e3;
+  EXPECT_TRUE(flow::refactor_due(h, 1e9, o));  // min(1e9, 1e4) / 3e3 = 3.3 > 2
+  h.cfl_at_factorization = 6e3;
+  EXPECT_FALSE(flow::refactor_due(h, 1e9, o));  // 1e4 / 6e3 = 1.7
+  o.refactor_cfl_saturation = 0.0;
+  EXPECT_TRUE(flow::refactor_due(h, 1e9, o));
 }
 
 TEST(TimeSteadyPolicy, SerCflRampAndClamp) {
