@@ -76,9 +76,9 @@
 /// Refactorization policy (deterministic: a pure function of the iteration history, see
 /// refactor_due()): the preconditioner is refactored at the first step and after a failed
 /// step; when CFL_n / CFL_f or CFL_f / CFL_n exceeds `refactor_cfl_ratio` (CFL_f = CFL of the
-/// last factorization; both taken at most `refactor_cfl_saturation`); when `refactor_interval` steps have passed since the last one; and when
-/// the previous GMRES solve needed more than `refactor_gmres_iterations` iterations or did not
-/// converge.
+/// last factorization; both taken at most `refactor_cfl_saturation`); when `refactor_interval`
+/// steps have passed since the last one; and when the previous GMRES solve needed more than
+/// `refactor_gmres_iterations` iterations or did not converge.
 ///
 /// Convergence: ||F_rho,n||_2 <= 10^-orders ||F_rho||_ref (density equation, k = 0), with
 /// ||F_rho||_ref the running maximum (residual_reference = "max", default) or the first value
@@ -153,7 +153,7 @@ struct SteadyOptions {
   /// and skip the check when that update meets the stop rule already, or when the nonlinear
   /// remainder F(U + dU) - (F + A dU) of its density rows exceeds the check's goal.
   bool gmres_density_check_remainder = false;
-  double refactor_cfl_ratio = 2.0;     ///< refactor when CFL changed by more than this factor
+  double refactor_cfl_ratio = 2.0;  ///< refactor when CFL changed by more than this factor
   /// CFL above which CFL changes no longer trigger a refactorization: the ratio test compares
   /// min(CFL, saturation) (0 = off). At CFL 1e6 the pseudo-time diagonal lambda/CFL is 1e-6 of
   /// the spectral radius; TMR NACA 0012 225x65, alpha = 10: 33 -> 25 factorizations, the same
