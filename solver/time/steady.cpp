@@ -389,12 +389,11 @@ void scale_rows(const Eigen::VectorXd& F, int n_var, Eigen::VectorXd& scale) {
 }
 
 NewtonKrylovSolver::NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options)
-    : m_sys(system),
-      m_opt(std::move(options)),
-      m_prec(linalg::make_linear_solver(
-          m_opt.linear_solver,
-          {.schwarz_parts = m_opt.schwarz_parts, .schwarz_overlap = m_opt.schwarz_overlap})),
-      m_gmres(gmres_options(m_opt)) {}
+    : NewtonKrylovSolver(system, options,
+                         linalg::make_linear_solver(options.linear_solver,
+                                                    {.schwarz_parts = options.schwarz_parts,
+                                                     .schwarz_overlap = options.schwarz_overlap})) {
+}
 
 NewtonKrylovSolver::NewtonKrylovSolver(DiscreteSystem& system, SteadyOptions options,
                                        std::unique_ptr<linalg::LinearSolver> preconditioner)
