@@ -182,6 +182,7 @@ BuiltMesh body_fitted(const MeshConfig& cfg, std::shared_ptr<const Body> body) {
   lp.first_height = sc.h1;
   lp.growth = sc.r;
   lp.layers = sc.layers;
+  lp.fan_angle_deg = cfg.fan_angle_deg;
   const LayerMesh lm = extrude_layers(loop, lp);
 
   Assembly as;

@@ -72,6 +72,11 @@ MeshConfig parse_mesh_config(core::Section s) {
     c.layer_thickness = s.number("layer_thickness", 0.04, core::Range::open(0.0, 1.0),
                                  "total layer thickness (chords) when layers = 0");
   }
+  c.fan_angle_deg = s.number(
+      "fan_angle", 179.0, core::Range::open(0.0, 180.0),
+      "wall corners whose direction turns by more than this (degrees; a sharp trailing edge of "
+      "wedge angle w turns by 180 - w) get a fan of layer rays (triangles at the corner, quads "
+      "above) instead of one bisector ray");
   c.surface_spacing = s.number("surface_spacing", 0.008, core::Range::open(0.0, 0.5),
                                "largest surface point spacing at level 1 (chords)");
   c.leading_edge_spacing = s.number("leading_edge_spacing", 0.0015, core::Range::open(0.0, 0.5),

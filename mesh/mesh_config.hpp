@@ -36,6 +36,7 @@ struct MeshConfig {
   double growth_ratio = 1.15;
   int layers = 0;  ///< 0: derived from layer_thickness
   double layer_thickness = 0.04;
+  double fan_angle_deg = 179.0;  ///< convex wall corners turning more than this get a ray fan
   double surface_spacing = 0.008;
   double leading_edge_spacing = 0.0015;
   double trailing_edge_spacing = 0.0015;

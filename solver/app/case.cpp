@@ -99,7 +99,7 @@ Case load_case(const std::string& file, const std::vector<std::string>& override
 }
 
 Case parse_case(core::Config config) {
-  Case c{std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
+  Case c{std::move(config), {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}, {}};
   core::Section root = c.config.root();
   c.info = parse_case_info(root.sub("case", "Case identity and regime"));
   core::Section mesh_section =
@@ -123,10 +123,17 @@ Case parse_case(core::Config config) {
                                 "the point-vortex far field takes the lift of the current "
                                 "steady iterate; unsteady runs do not feed it",
                                 "false in unsteady mode");
-  if (c.info.mode == "steady")
+  if (c.info.mode == "steady") {
     c.steady = flow::SteadyOptions::parse(
         root.sub("steady", "Steady solver: pseudo-transient Newton-Krylov"));
-  else {
+    core::Section in = root.sub("initial", "Initial flow (default: the freestream)");
+    c.steady_initial_fields = in.file(
+        "fields", "", true,
+        "steady mode: field file (flow_NNNNNN.h5, beside its flow_topology.h5) of an earlier "
+        "run on this case's mesh to start from, e.g. a smaller angle of attack (relative to this "
+        "file); empty: the freestream");
+    in.finish();
+  } else {
     c.time = flow::TimeOptions::parse(root.sub("time", "Time integration (unsteady mode)"));
     c.motion = ale::parse_motion_config(
         root.sub("motion", "Mesh motion (unsteady mode; type is required)"));

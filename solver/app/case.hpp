@@ -58,6 +58,9 @@ struct Case {
   /// [setpoint], required with a feedback [control] (not with type = "schedule").
   std::optional<SetpointConfig> setpoint;
   InitialConfig initial;  ///< [initial], unsteady only (empty: start from the freestream)
+  /// [initial] fields, steady only: a field file (flow_NNNNNN.h5) of an earlier run on the same
+  /// mesh to start from (e.g. another angle of attack); empty: the freestream.
+  std::filesystem::path steady_initial_fields;
   flow::ForceReference forces;
   OutputOptions output;
   /// Builds the boundary conditions indexed by `tags` (the mesh's tag order).

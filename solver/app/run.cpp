@@ -19,6 +19,8 @@
 #include "solver/app/commands.hpp"
 #include "solver/io/atomic_file.hpp"
 #include "solver/io/checkpoint.hpp"
+#include "solver/io/hdf5.hpp"
+#include "solver/io/xdmf.hpp"
 
 namespace app {
 
@@ -233,6 +235,70 @@ void set_force_outputs(OutputRegistry& reg, const flow::Forces& f) {
 
 namespace {
 
+/// An unusable [initial] fields file (an input error, exit code 2).
+struct InitialFieldsError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// [initial] fields (steady mode): the conservative state stored in a field file of an earlier
+/// run. The file must belong to this mesh: the same node coordinates (to 1e-12 of the far-field
+/// scale) and, in the flow_topology.h5 beside it, the same cells in the same order; the state
+/// must be admissible.
+Eigen::VectorXd read_initial_fields(const std::filesystem::path& file,
+                                    const flow::FiniteVolume& fv) {
+  const std::string where = file.string() + " (initial.fields)";
+  const auto fail = [&](const std::string& what) { throw InitialFieldsError(where + ": " + what); };
+  const mesh::Mesh2D& m = fv.mesh();
+  const long nc = m.n_cells(), nn = m.n_nodes();
+  const int nv = fv.n_var();
+  Eigen::VectorXd U(fv.n_unknowns());
+  try {
+    const io::File h(file, io::File::Mode::read);
+    const auto xy = h.read<double>("/geometry/xy", {io::any_extent, 2});
+    if (static_cast<long>(xy.rows()) != nn)
+      fail(fmt::format("{} nodes, this case's mesh has {}: not this mesh", xy.rows(), nn));
+    double scale = 1.0, dx = 0.0;
+    for (long i = 0; i < nn; ++i) {
+      const mesh::Vec2 p(xy.data[2 * i], xy.data[2 * i + 1]);
+      scale = std::max(scale, m.nodes[i].norm());
+      dx = std::max(dx, (p - m.nodes[i]).norm());
+    }
+    if (dx > 1e-12 * scale)
+      fail(fmt::format("its nodes are up to {:.3g} away from this case's mesh: not this mesh", dx));
+    const std::filesystem::path topo = file.parent_path() / "flow_topology.h5";
+    if (!std::filesystem::exists(topo))
+      fail("no flow_topology.h5 beside it (the cells of a field file are stored there)");
+    const io::File t(topo, io::File::Mode::read);
+    const auto mixed = t.read<std::int64_t>("/topology/mixed", {io::any_extent});
+    if (mixed.data != io::mixed_connectivity(m))
+      fail("its cells (" + topo.string() +
+           ") differ from this case's mesh (another mesh or "
+           "another mesh.renumber)");
+    const auto rho = h.read<double>("/cells/Density", {nc});
+    const auto mom = h.read<double>("/cells/Momentum", {nc, 3});
+    const auto en = h.read<double>("/cells/Energy", {nc});
+    for (long i = 0; i < nc; ++i) {
+      U[i * nv] = rho.data[i];
+      U[i * nv + 1] = mom.data[3 * i];
+      U[i * nv + 2] = mom.data[3 * i + 1];
+      U[i * nv + 3] = en.data[i];
+    }
+    if (nv == 5) {
+      if (!h.exists("/cells/Nu_Tilde"))
+        fail("no /cells/Nu_Tilde: not a RANS-SA run, this case needs one");
+      const auto nt = h.read<double>("/cells/Nu_Tilde", {nc});
+      for (long i = 0; i < nc; ++i) U[i * nv + 4] = rho.data[i] * nt.data[i];
+    }
+  } catch (const io::Hdf5Error& e) {
+    fail(e.what());
+  }
+  int bad = -1;
+  if (!fv.admissible(U, &bad))
+    fail("its state is not admissible (density or pressure not positive) at " +
+         fv.describe_cell(bad));
+  return U;
+}
+
 int run_steady(Case& c, const std::filesystem::path& out) {
   RunContext ctx(c, out);
   flow::FiniteVolume& fv = *ctx.fv;
@@ -244,6 +310,22 @@ int run_steady(Case& c, const std::filesystem::path& out) {
 
   const bool tty = isatty(STDOUT_FILENO);
   Eigen::VectorXd U = fv.freestream_field();
+  if (!c.steady_initial_fields.empty()) {
+    // The stop rule and the SER ramp refer to the freestream's density residual (so that the
+    // orders mean what they mean from the freestream): from a state near the solution the
+    // first residual is small and 10 orders below it lie under the round-off floor.
+    Eigen::VectorXd R(U.size());
+    fv.residual(U, R);
+    double s = 0.0;
+    for (int i = 0; i < fv.n_cells(); ++i) s += R[i * fv.n_var()] * R[i * fv.n_var()];
+    c.steady.reference_norm = std::sqrt(s / std::max(fv.n_cells(), 1));
+    U = read_initial_fields(c.steady_initial_fields, fv);
+    // The point vortex starts from the lift of that state (from the freestream it starts at 0).
+    if (fv.uses_lift_coefficient()) fv.set_lift_coefficient(ctx.forces(U).total.cl);
+    std::cout << fmt::format(
+        "initial state: {} (orders counted from the freestream's rms[Rho] {:.4e})\n",
+        c.steady_initial_fields.string(), c.steady.reference_norm);
+  }
   std::cout << fmt::format("bleedfoil run: {} (steady, {}, {} cells, {} unknowns)\n", c.info.name,
                            flow::physics_name(c.flow.physics), fv.n_cells(), fv.n_unknowns());
   auto monitor = [&](const flow::SteadyIterate& it) {
@@ -341,6 +423,9 @@ int cmd_run(const CommonOptions& o, const std::string& restart) {
     return report_input_error(e);
   } catch (const io::CheckpointError& e) {
     std::cerr << "error: " << e.what() << "\n";  // an unusable --restart file: input error
+    return 2;
+  } catch (const InitialFieldsError& e) {
+    std::cerr << "error: " << e.what() << "\n";
     return 2;
   } catch (const std::exception& e) {
     std::cerr << "error: " << e.what() << "\n";

@@ -572,10 +572,11 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
     if (!res.predictor_used && evaluated && !evaluate(U, time, F, m_r, &where))
       throw SteadySolverError("steady solver: the initial residual is not finite (" + where + ")");
   }
-  double norm_max = norm0;
+  const double ref0 = std::max(norm0, m_opt.reference_norm);
+  double norm_max = ref0;
   const bool ref_first = m_opt.residual_reference == "first";
   const double factor = std::pow(10.0, -m_opt.orders);
-  const auto reference = [&] { return ref_first ? norm0 : norm_max; };
+  const auto reference = [&] { return ref_first ? ref0 : norm_max; };
   const auto ratio = [](double a, double b) { return b > 0.0 ? a / b : 0.0; };
 
   SteadyIterate rec;

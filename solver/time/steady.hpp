@@ -121,6 +121,10 @@ struct SteadyOptions {
   /// Reference of the stop rule and of relative_drop: "max" (running maximum of ||F_rho||) or
   /// "first" (the initial residual). SER always uses the running maximum.
   std::string residual_reference = "max";
+  /// A density-residual norm the reference starts from: the running maximum (and the "first"
+  /// reference) is at least this (not a config key: a run started from another state sets the
+  /// freestream's, so that 10 orders mean the same as from the freestream; 0 = none).
+  double reference_norm = 0.0;
   double residual_floor = 1e-15;          ///< absolute floor on rms[Rho] (units of R)
   std::string linear_solver = "umfpack";  ///< preconditioner (umfpack, klu, ilu0, schwarz)
   int schwarz_parts = 2;                  ///< schwarz: subdomains (a power of two)

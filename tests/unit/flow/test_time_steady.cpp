@@ -747,6 +747,36 @@ TEST(TimeSteady, SerFromTheRunningMaximumSurvivesAnImpulsiveStart) {
   EXPECT_GE(r2.iterations, res.iterations);
 }
 
+TEST(TimeSteady, ReferenceNormCountsTheOrdersFromAnotherState) {
+  // A start near the solution (a converged state, perturbed): 10 orders below its own small
+  // residual lie under the round-off floor; counted from the freestream-like initial state's
+  // residual (SteadyOptions::reference_norm, what [initial] fields sets), it converges at once.
+  CdrSystem s(64);
+  Eigen::VectorXd U = s.initial();
+  const double r_initial = [&] {
+    Eigen::VectorXd R(U.size());
+    s.residual(U, R);
+    double q = 0.0;
+    for (Eigen::Index i = 0; i < R.size(); i += s.n_var()) q += R[i] * R[i];
+    return std::sqrt(q / s.n_cells());
+  }();
+  flow::SteadyOptions o;
+  ASSERT_TRUE(flow::solve_steady(s, U, o).converged);
+  for (Eigen::Index i = 0; i < U.size(); ++i) U[i] *= 1.0 + 1e-6 * std::sin(0.1 * i);
+  Eigen::VectorXd U2 = U;
+  o.max_iterations = 15;
+  const auto own = flow::solve_steady(s, U, o);
+  o.reference_norm = r_initial;
+  const auto ref = flow::solve_steady(s, U2, o);
+  EXPECT_TRUE(ref.converged);
+  EXPECT_LE(ref.iterations, 5);
+  EXPECT_LE(ref.relative_drop, 1e-10);
+  EXPECT_GT(own.iterations, ref.iterations);
+  o.residual_reference = "first";  // the "first" reference starts from it too
+  Eigen::VectorXd U3 = U2;
+  EXPECT_TRUE(flow::solve_steady(s, U3, o).converged);
+}
+
 TEST(TimeSteadyConfig, ResidualReferenceIsAChoice) {
   const auto parse = [](const std::string& text) {
     auto c = core::Config::parse(text, "t.toml");

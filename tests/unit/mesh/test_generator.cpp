@@ -74,6 +74,49 @@ INSTANTIATE_TEST_SUITE_P(
         Case{"circle_rect", "body = \"circle\"\nfarfield = \"rectangle\"\n", 0, 3000, 20000}),
     [](const auto& info) { return info.param.name + "_level" + std::to_string(info.param.level); });
 
+// A sharp trailing edge (TMR's NACA 0012: its direction turns by ~164 deg) with one bisector ray
+// leaves the first layer cells beside it nearly degenerate (angles 8 and 172 deg at level 0 of
+// cases/verification/naca0012_mesher.toml, the cells where that case's alpha = 15 deg solve
+// blew up); mesh.fan_angle below the turn gives the corner a fan of rays instead.
+TEST(Generator, FanAtASharpTrailingEdgeKeepsTheLayerCellsShapely) {
+  const std::string toml =
+      "body = \"naca0012_tmr\"\nlevel = 0\nfarfield_radius = 500.0\nfarfield_spacing = 50.0\n"
+      "first_cell_height = 2e-6\ngrowth_ratio = 1.06\nlayer_thickness = 0.04\n"
+      "leading_edge_spacing = 0.00005\ntrailing_edge_spacing = 0.0005\n";
+  const mesh::BuiltMesh bisector = mesh::generate_mesh(config(toml));
+  const mesh::BuiltMesh fan = mesh::generate_mesh(config(toml + "fan_angle = 150\n"));
+  EXPECT_EQ(bisector.stats.fans, 0);
+  EXPECT_EQ(fan.stats.fans, 1);  // the trailing edge only
+  for (const auto& e : mesh::check_mesh(fan.mesh)) ADD_FAILURE() << "check_mesh: " << e;
+  const auto qb = mesh::assess(bisector.mesh, bisector.wall_tags);
+  const auto qf = mesh::assess(fan.mesh, fan.wall_tags);
+  EXPECT_GT(qb.quad_max_angle, 170.0);
+  EXPECT_LT(qb.quad_min_angle, 10.0);
+  EXPECT_LT(qf.quad_max_angle, 150.0);
+  EXPECT_GT(qf.quad_min_angle, 30.0);
+  EXPECT_TRUE(qf.all_positive);
+  // The price: the fan's cells at the corner are as small as the first layer in both directions,
+  // beside wall cells as long as the trailing-edge spacing, so the neighbour area ratio exceeds
+  // the generator's threshold there (the default, no fan, meets it).
+  EXPECT_TRUE(mesh::violations(qb).empty());
+  EXPECT_GT(qf.max_area_ratio, 100.0);
+  // Every wall face keeps the nominal first-cell height (the bisector ray's length factor is
+  // clamped at 2 where the wedge would need 7, so its neighbours were thinner).
+  EXPECT_NEAR(qf.first_height_min, 2e-6 * 2.0, 1e-3 * 4e-6);  // level 0 doubles the height
+  EXPECT_LT(qb.first_height_min, 0.7 * 4e-6);
+}
+
+TEST(GeneratorConfig, FanAngleIsChecked) {
+  EXPECT_EQ(config("").fan_angle_deg, 179.0);
+  EXPECT_EQ(config("fan_angle = 150\n").fan_angle_deg, 150.0);
+  try {
+    config("fan_angle = 190\n");
+    ADD_FAILURE() << "fan_angle = 190 accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("mesh.fan_angle"), std::string::npos) << e.what();
+  }
+}
+
 // mesh.split on an imported mesh: the TMR NACA 0012 225x65 C-grid split once has 4x the cells,
 // twice the wall faces, and passes check_mesh; without import_body the new wall nodes stay on the
 // straight faces, so the area is unchanged.
