@@ -314,12 +314,13 @@ int run_steady(Case& c, const std::filesystem::path& out) {
     // The stop rule and the SER ramp refer to the freestream's density residual (so that the
     // orders mean what they mean from the freestream): from a state near the solution the
     // first residual is small and 10 orders below it lie under the round-off floor.
+    // The file is read (and checked) before the freestream's residual costs an evaluation.
+    Eigen::VectorXd U0 = read_initial_fields(c.steady_initial_fields, fv);
     Eigen::VectorXd R(U.size());
     fv.residual(U, R);
-    double s = 0.0;
-    for (int i = 0; i < fv.n_cells(); ++i) s += R[i * fv.n_var()] * R[i * fv.n_var()];
-    c.steady.reference_norm = std::sqrt(s / std::max(fv.n_cells(), 1));
-    U = read_initial_fields(c.steady_initial_fields, fv);
+    const Eigen::Map<const Eigen::MatrixXd> rows(R.data(), fv.n_var(), fv.n_cells());
+    c.steady.reference_norm = rows.row(0).norm() / std::sqrt(std::max(fv.n_cells(), 1));
+    U = std::move(U0);
     // The point vortex starts from the lift of that state (from the freestream it starts at 0).
     if (fv.uses_lift_coefficient()) fv.set_lift_coefficient(ctx.forces(U).total.cl);
     std::cout << fmt::format(
