@@ -55,6 +55,7 @@ SteadyOptions SteadyOptions::unsteady_defaults() {
   // 10 steps (24 s each) with no gain; 10 per pass: 113 -> 71 s.
   d.gmres_density_check_iterations = 10;
   d.line_search = 4;
+  d.line_search_cfl = 0.0;
   d.refactor_interval = 50;
   // Off here: the unsteady runs' documented results were measured without it (the time term's
   // diagonal already dominates lambda / CFL there).
@@ -107,6 +108,9 @@ SteadyOptions SteadyOptions::parse(core::Section s, const SteadyOptions& d) {
       s.integer("line_search", d.line_search, Range::closed(0, 30),
                 "when an update increases the density residual, halve it up to this many times "
                 "and keep the first trial that decreases it (0 = off)"));
+  o.line_search_cfl =
+      s.number("line_search_cfl", d.line_search_cfl, Range::non_negative(),
+               "the line search acts only on steps whose CFL is at least this (0 = on every step)");
   o.linear_solver = s.choice(
       "linear_solver", linalg::linear_solver_names(), d.linear_solver,
       "preconditioner of the Newton systems, built on A/dt + J1: umfpack (exact LU), klu (exact "
@@ -786,7 +790,11 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
         // admissible trial.
         double a2 = alpha;
         bool last_is_best = true;
-        for (int ls = 0; ls < m_opt.line_search && !(trial_norm < norm); ++ls) {
+        // Only in the terminal (Newton) phase of the pseudo-time continuation: early on the
+        // residual may rightly grow (an impulsive start), and halving those steps stalls the
+        // ramp (flat plate 137x97: 51 -> 93 steps without the gate).
+        const bool ls_on = cfl >= m_opt.line_search_cfl;
+        for (int ls = 0; ls_on && ls < m_opt.line_search && !(trial_norm < norm); ++ls) {
           a2 *= 0.5;
           m_trial2 = U + a2 * m_dU;
           if (!all_finite(m_trial2) || !m_sys.admissible(m_trial2, &bad_cell)) break;

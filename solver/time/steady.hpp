@@ -114,8 +114,13 @@ struct SteadyOptions {
   double residual_growth_limit = 1e3;  ///< reject a step when ||F_rho|| grows by more than this
   /// Backtracking on the residual: when the update (after the positivity search) increases
   /// ||F_rho||, halve it up to this many times and take the first trial that decreases it (or
-  /// the smallest of the trials). 0 = off (the steady default: pseudo-time steps may grow it).
-  int line_search = 0;
+  /// the smallest of the trials). 0 = off.
+  int line_search = 3;
+  /// The line search acts only on steps whose CFL is at least this (0: on every step): the
+  /// terminal, Newton-like phase of the pseudo-time continuation, where it stops the period-2
+  /// cycles and the bursts after a jump of the SER CFL (docs/numerics-steady.md, section 2);
+  /// earlier, pseudo-time steps may rightly grow the residual.
+  double line_search_cfl = 1e3;
   int max_iterations = 500;  ///< pseudo-time steps (accepted ones)
   double orders = 10.0;      ///< required drop of ||F_rho||_2 in orders of magnitude
   /// Reference of the stop rule and of relative_drop: "max" (running maximum of ||F_rho||) or
@@ -131,7 +136,7 @@ struct SteadyOptions {
   int schwarz_overlap = 2;                ///< schwarz: overlap layers of neighbour cells
   int gmres_restart = 30;                 ///< Krylov dimension per GMRES cycle
   int gmres_max_iterations = 100;         ///< inner iterations per linear solve
-  double gmres_tolerance = 1e-3;          ///< GMRES relative tolerance (forcing term)
+  double gmres_tolerance = 1e-2;          ///< GMRES relative tolerance (forcing term)
   /// Loosest forcing term (0: fixed gmres_tolerance). Otherwise each linear solve asks for
   /// eta = clamp(0.1 target / rms[Rho], gmres_tolerance, gmres_tolerance_max), target being the
   /// stop rule's residual: loose far from it, tight on the iterate that should meet it.

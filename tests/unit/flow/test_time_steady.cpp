@@ -842,12 +842,48 @@ TEST(TimeSteady, LineSearchRescuesAnOvershootingNewtonStep) {
   const auto with = flow::NewtonKrylovSolver(s, o).solve(U, &tt);
   EXPECT_TRUE(with.converged);
   EXPECT_NEAR(U[0], 1.0, 1e-7);
-  o.line_search = 0;  // the steady default: plain Newton diverges (|u - 1| grows every step)
+  o.line_search = 0;  // off: plain Newton diverges (|u - 1| grows every step)
   U = Eigen::VectorXd::Constant(1, 4.0);
   const auto without = flow::NewtonKrylovSolver(s, o).solve(U, &tt);
   EXPECT_FALSE(without.converged);
   EXPECT_GT(std::abs(U[0] - 1.0), 3.0);
-  EXPECT_EQ(flow::SteadyOptions{}.line_search, 0);
+}
+
+TEST(TimeSteady, LineSearchActsOnlyFromItsCfl) {
+  // The steady default: the line search, on in the terminal phase only (CFL >= 1e3).
+  EXPECT_EQ(flow::SteadyOptions{}.line_search, 3);
+  EXPECT_EQ(flow::SteadyOptions{}.line_search_cfl, 1e3);
+  EXPECT_EQ(flow::SteadyOptions::unsteady_defaults().line_search_cfl, 0.0);
+  AtanSystem s;
+  flow::TimeTerm tt;
+  tt.diag = Eigen::VectorXd::Constant(1, 1e-12);
+  tt.rhs = Eigen::VectorXd::Zero(1);
+  flow::SteadyOptions o = flow::SteadyOptions::unsteady_defaults();  // CFL 1e12 throughout
+  o.orders = 8;
+  o.line_search = 4;
+  o.line_search_cfl = 1e12;  // the steps' CFL reaches it: the search acts, Newton converges
+  Eigen::VectorXd U = Eigen::VectorXd::Constant(1, 4.0);
+  EXPECT_TRUE(flow::NewtonKrylovSolver(s, o).solve(U, &tt).converged);
+  EXPECT_NEAR(U[0], 1.0, 1e-7);
+  o.line_search_cfl = 2e12;  // above every step's CFL: the search never acts
+  U = Eigen::VectorXd::Constant(1, 4.0);
+  EXPECT_FALSE(flow::NewtonKrylovSolver(s, o).solve(U, &tt).converged);
+  EXPECT_GT(std::abs(U[0] - 1.0), 3.0);
+}
+
+TEST(TimeSteady, LineSearchCflIsParsedAndChecked) {
+  auto parse = [](const std::string& text) {
+    auto cfg = core::Config::parse(text, "case.toml");
+    return flow::SteadyOptions::parse(cfg.root().sub("steady", "steady"));
+  };
+  EXPECT_EQ(parse("[steady]\nline_search_cfl = 50.0\n").line_search_cfl, 50.0);
+  EXPECT_EQ(parse("[steady]\n").line_search_cfl, 1e3);
+  try {
+    parse("[steady]\nline_search_cfl = -1.0\n");
+    ADD_FAILURE() << "a negative line_search_cfl was accepted";
+  } catch (const core::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("line_search_cfl"), std::string::npos) << e.what();
+  }
 }
 
 namespace {
