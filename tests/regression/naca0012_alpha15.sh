@@ -1,0 +1,36 @@
+#!/usr/bin/env bash
+# End to end: the TMR NACA 0012 case on TMR's 225x65 C-grid at alpha = 15 deg from the
+# freestream, defaults of [steady], one thread, converges 10 orders of the density residual from
+# its peak. This is what the terminal-phase line search of session 30 (steady.line_search = 3
+# from steady.line_search_cfl = 1e3) buys: without it the solve bursts after a jump of the SER
+# CFL (x28 in one step at CFL 1.4e4) and was not converged after 150 steps; with it, measured:
+# 58 steps, CL 1.488624, CD 0.026711 (docs/verification-steady.md section 3, "Session 30").
+# The forces are those of session 18's converged solve, reached along another pseudo-time path
+# (102 steps then); a converged discrete solution does not depend on the path, so they are
+# checked to 1e-4 relative (the printed digits agree to 1e-6). No reference on this grid: the
+# forces against CFL3D are the split grids' business (docs/verification-steady.md).
+set -u
+bin=$1; src=$2
+tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
+export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
+if ! "$bin" run "$src/cases/verification/naca0012_225x65.toml" --out "$tmp/run" \
+    --set flow.alpha_deg=15 --set output.fields=false --set steady.max_iterations=90 \
+    > "$tmp/log" 2>&1; then
+  echo "FAIL: run exited non-zero"; tail -5 "$tmp/log"; exit 1
+fi
+grep -q "^converged after" "$tmp/log" || { echo "FAIL: not converged"; tail -3 "$tmp/log"; exit 1; }
+/usr/bin/python3 - "$tmp/run" <<'PY'
+import csv, sys
+d = sys.argv[1]
+hist = list(csv.DictReader(open(d + "/history.csv")))
+peak = max(float(r["rms[Rho]"]) for r in hist)
+drop = float(hist[-1]["rms[Rho]"]) / peak
+steps = int(hist[-1]["Inner_Iter"])
+total = [r for r in csv.DictReader(open(d + "/forces.csv")) if r["tag"] == "total"][0]
+cl, cd = float(total["CL"]), float(total["CD"])
+assert drop <= 1e-10, f"drop from the peak {drop:.2e}"
+assert steps <= 90, f"{steps} pseudo-time steps (58 measured)"
+assert abs(cl - 1.488624) <= 1e-4 * 1.488624, f"CL {cl}"
+assert abs(cd - 0.026711) <= 1e-4 * 0.026711 + 5e-7, f"CD {cd}"
+print(f"ok: {steps} steps, drop {drop:.1e}, CL {cl:.6f}, CD {cd:.6f}")
+PY
