@@ -792,7 +792,7 @@ SteadyResult NewtonKrylovSolver::solve_impl(Eigen::VectorXd& U, const Eigen::Vec
         bool last_is_best = true;
         // Only in the terminal (Newton) phase of the pseudo-time continuation: early on the
         // residual may rightly grow (an impulsive start), and halving those steps stalls the
-        // ramp (flat plate 137x97: 51 -> 93 steps without the gate).
+        // ramp (flat plate 137x97 with GMRES to 1e-2: 51 -> 93 steps without the gate).
         const bool ls_on = cfl >= m_opt.line_search_cfl;
         for (int ls = 0; ls_on && ls < m_opt.line_search && !(trial_norm < norm); ++ls) {
           a2 *= 0.5;

@@ -136,7 +136,7 @@ struct SteadyOptions {
   int schwarz_overlap = 2;                ///< schwarz: overlap layers of neighbour cells
   int gmres_restart = 30;                 ///< Krylov dimension per GMRES cycle
   int gmres_max_iterations = 100;         ///< inner iterations per linear solve
-  double gmres_tolerance = 1e-2;          ///< GMRES relative tolerance (forcing term)
+  double gmres_tolerance = 1e-3;          ///< GMRES relative tolerance (forcing term)
   /// Loosest forcing term (0: fixed gmres_tolerance). Otherwise each linear solve asks for
   /// eta = clamp(0.1 target / rms[Rho], gmres_tolerance, gmres_tolerance_max), target being the
   /// stop rule's residual: loose far from it, tight on the iterate that should meet it.

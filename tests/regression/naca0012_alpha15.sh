@@ -2,9 +2,9 @@
 # End to end: the TMR NACA 0012 case on TMR's 225x65 C-grid at alpha = 15 deg from the
 # freestream, defaults of [steady], one thread, converges 10 orders of the density residual from
 # its peak. This is what the terminal-phase line search of session 30 (steady.line_search = 3
-# from steady.line_search_cfl = 1e3) buys: without it the solve bursts after a jump of the SER
-# CFL (x28 in one step at CFL 1.4e4) and was not converged after 150 steps; with it, measured:
-# 58 steps, CL 1.488624, CD 0.026711 (docs/verification-steady.md section 3, "Session 30").
+# from steady.line_search_cfl = 1e3) buys: without it the solve bursts after jumps of the SER
+# CFL (x28 in one step at CFL 1.4e4 with GMRES to 1e-2) and was not converged after 150 steps
+# with the defaults; with it, measured: 59 steps, CL 1.488624, CD 0.026711 (docs/verification-steady.md section 3, "Session 30").
 # The forces are those of session 18's converged solve, reached along another pseudo-time path
 # (102 steps then); a converged discrete solution does not depend on the path, so they are
 # checked to 1e-4 relative (the printed digits agree to 1e-6). No reference on this grid: the
@@ -29,7 +29,7 @@ steps = int(hist[-1]["Inner_Iter"])
 total = [r for r in csv.DictReader(open(d + "/forces.csv")) if r["tag"] == "total"][0]
 cl, cd = float(total["CL"]), float(total["CD"])
 assert drop <= 1e-10, f"drop from the peak {drop:.2e}"
-assert steps <= 90, f"{steps} pseudo-time steps (58 measured)"
+assert steps <= 90, f"{steps} pseudo-time steps (59 measured)"
 assert abs(cl - 1.488624) <= 1e-4 * 1.488624, f"CL {cl}"
 assert abs(cd - 0.026711) <= 1e-4 * 0.026711 + 5e-7, f"CD {cd}"
 print(f"ok: {steps} steps, drop {drop:.1e}, CL {cl:.6f}, CD {cd:.6f}")

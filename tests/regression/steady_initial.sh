@@ -2,7 +2,7 @@
 # [initial] fields in steady mode: a solve starts from the field file of an earlier run on the
 # same mesh (here TMR's NACA 0012 113x33 at alpha = 10 deg with the plain Roe flux, from the
 # converged flow with Rieper's low-Mach fix) and needs fewer pseudo-time steps than from the
-# freestream (measured: 30 against 49; 30 against 87 with the solver before session 30), to the
+# freestream (measured: 30 against 48; 30 against 87 with the solver before session 30), to the
 # same forces, its 10 orders counted from the freestream's density residual; a file of another
 # mesh, a missing file and the key in an unsteady case are clear input errors (exit code 2).
 source "$(dirname "$0")/common.bash" "$@"
