@@ -4,7 +4,8 @@
 # its peak. This is what the terminal-phase line search of session 30 (steady.line_search = 3
 # from steady.line_search_cfl = 1e3) buys: without it the solve bursts after jumps of the SER
 # CFL (x28 in one step at CFL 1.4e4 with GMRES to 1e-2) and was not converged after 150 steps
-# with the defaults; with it, measured: 59 steps, CL 1.488624, CD 0.026711 (docs/verification-steady.md section 3, "Session 30").
+# with the defaults; with it, measured: 59 steps, CL 1.488624, CD 0.026711
+# (docs/verification-steady.md section 3, "Session 30").
 # The forces are those of session 18's converged solve, reached along another pseudo-time path
 # (102 steps then); a converged discrete solution does not depend on the path, so they are
 # checked to 1e-4 relative (the printed digits agree to 1e-6). No reference on this grid: the
