@@ -13,3 +13,12 @@ fail() {
   echo "FAIL: $*"
   exit 1
 }
+
+# steady_run DIR ARGS...: run a steady case into DIR (log in DIR.log) and fail unless it exited
+# cleanly and printed "converged after". Read its figures with tests/regression/steady_result.py.
+steady_run() {
+  local out=$1
+  shift
+  "$bin" run "$@" --out "$out" > "$out.log" 2>&1 || fail "run exited non-zero: $(tail -5 "$out.log")"
+  grep -q "^converged after" "$out.log" || fail "not converged: $(tail -3 "$out.log")"
+}

@@ -6,24 +6,14 @@
 # 3 %. Measured (session 18): 60 pseudo-time steps, CL 1.079351 (-0.37 %), CD 0.014226
 # (-1.27 %). Without Rieper's low-Mach fix CD is +7.2 %; with the point vortex fed the lift
 # whole (bc.farfield.point_vortex_relaxation = 1) the solve cycles at a drop of 4.4e-5.
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-if ! "$bin" run "$src/cases/verification/naca0012_225x65.toml" --out "$tmp/run" \
-    --set output.fields=false --set steady.max_iterations=80 > "$tmp/log" 2>&1; then
-  echo "FAIL: run exited non-zero"; tail -5 "$tmp/log"; exit 1
-fi
-grep -q "^converged after" "$tmp/log" || { echo "FAIL: not converged"; tail -3 "$tmp/log"; exit 1; }
-/usr/bin/python3 - "$tmp/run" <<'PY'
+source "$(dirname "$0")/common.bash" "$@"
+steady_run "$tmp/run" "$src/cases/verification/naca0012_225x65.toml" --set output.fields=false \
+  --set steady.max_iterations=80
+PYTHONPATH="$src/tests/regression" /usr/bin/python3 - "$tmp/run" <<'PY'
 import csv, sys
+from steady_result import load
 d = sys.argv[1]
-hist = list(csv.DictReader(open(d + "/history.csv")))
-peak = max(float(r["rms[Rho]"]) for r in hist)
-drop = float(hist[-1]["rms[Rho]"]) / peak
-steps = int(hist[-1]["Inner_Iter"])
-total = [r for r in csv.DictReader(open(d + "/forces.csv")) if r["tag"] == "total"][0]
-cl, cd = float(total["CL"]), float(total["CD"])
+steps, drop, cl, cd = load(d)
 # The wall distributions are written even with output.fields = false.
 wall = [r for r in csv.DictReader(open(d + "/surface.csv")) if r["tag"] == "wall"]
 assert len(wall) > 100, f"{len(wall)} wall faces in surface.csv"

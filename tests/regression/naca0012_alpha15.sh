@@ -10,25 +10,13 @@
 # (102 steps then); a converged discrete solution does not depend on the path, so they are
 # checked to 1e-4 relative (the printed digits agree to 1e-6). No reference on this grid: the
 # forces against CFL3D are the split grids' business (docs/verification-steady.md).
-set -u
-bin=$1; src=$2
-tmp=$(mktemp -d); trap 'rm -rf "$tmp"' EXIT
-export OPENBLAS_NUM_THREADS=1 OMP_NUM_THREADS=1
-if ! "$bin" run "$src/cases/verification/naca0012_225x65.toml" --out "$tmp/run" \
-    --set flow.alpha_deg=15 --set output.fields=false --set steady.max_iterations=90 \
-    > "$tmp/log" 2>&1; then
-  echo "FAIL: run exited non-zero"; tail -5 "$tmp/log"; exit 1
-fi
-grep -q "^converged after" "$tmp/log" || { echo "FAIL: not converged"; tail -3 "$tmp/log"; exit 1; }
-/usr/bin/python3 - "$tmp/run" <<'PY'
-import csv, sys
-d = sys.argv[1]
-hist = list(csv.DictReader(open(d + "/history.csv")))
-peak = max(float(r["rms[Rho]"]) for r in hist)
-drop = float(hist[-1]["rms[Rho]"]) / peak
-steps = int(hist[-1]["Inner_Iter"])
-total = [r for r in csv.DictReader(open(d + "/forces.csv")) if r["tag"] == "total"][0]
-cl, cd = float(total["CL"]), float(total["CD"])
+source "$(dirname "$0")/common.bash" "$@"
+steady_run "$tmp/run" "$src/cases/verification/naca0012_225x65.toml" --set flow.alpha_deg=15 \
+  --set output.fields=false --set steady.max_iterations=90
+PYTHONPATH="$src/tests/regression" /usr/bin/python3 - "$tmp/run" <<'PY'
+import sys
+from steady_result import load
+steps, drop, cl, cd = load(sys.argv[1])
 assert drop <= 1e-10, f"drop from the peak {drop:.2e}"
 assert steps <= 90, f"{steps} pseudo-time steps (59 measured)"
 assert abs(cl - 1.488624) <= 1e-4 * 1.488624, f"CL {cl}"
