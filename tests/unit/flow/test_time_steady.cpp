@@ -878,12 +878,8 @@ TEST(TimeSteady, LineSearchCflIsParsedAndChecked) {
   };
   EXPECT_EQ(parse("[steady]\nline_search_cfl = 50.0\n").line_search_cfl, 50.0);
   EXPECT_EQ(parse("[steady]\n").line_search_cfl, 1e3);
-  try {
-    parse("[steady]\nline_search_cfl = -1.0\n");
-    ADD_FAILURE() << "a negative line_search_cfl was accepted";
-  } catch (const core::ConfigError& e) {
-    EXPECT_NE(std::string(e.what()).find("line_search_cfl"), std::string::npos) << e.what();
-  }
+  const std::string msg = error_of([&] { parse("[steady]\nline_search_cfl = -1.0\n"); });
+  EXPECT_NE(msg.find("steady.line_search_cfl"), std::string::npos) << msg;
 }
 
 namespace {
